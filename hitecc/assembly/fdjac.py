@@ -1,0 +1,53 @@
+"""Coloured finite-difference Jacobians on a fixed sparsity pattern.
+
+One evaluation per colour plus the base point: perturbing all columns of a
+colour together is exact in structure because no two of them share a row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from hitecc.assembly.pattern import colour_columns
+from hitecc.errors import DomainError
+
+SQRT_EPS = np.sqrt(np.finfo(float).eps)
+
+
+class ColouredFD:
+    """Finite differences over the columns selected by `columns` (all if None)."""
+
+    def __init__(self, pattern: sp.csc_matrix, columns: np.ndarray | None = None):
+        pattern = sp.csc_matrix(pattern, dtype=float, copy=True)
+        if columns is not None:
+            pattern = pattern @ sp.diags(columns.astype(float))
+            pattern.eliminate_zeros()
+        pattern.sort_indices()
+        self.template = pattern
+        self.colour = colour_columns(pattern, columns)
+        self.n_colours = int(self.colour.max() + 1) if (self.colour >= 0).any() else 0
+        rows = pattern.indices
+        cols = np.repeat(np.arange(pattern.shape[1]), np.diff(pattern.indptr))
+        self.rows, self.cols = rows, cols
+        entry_colour = self.colour[cols]
+        self.entries = [np.flatnonzero(entry_colour == c) for c in range(self.n_colours)]
+        self.columns = [np.flatnonzero(self.colour == c) for c in range(self.n_colours)]
+
+    def compute(self, f, x0: np.ndarray, f0: np.ndarray, scale: np.ndarray) -> sp.csc_matrix:
+        """dF/dx at x0 where f(x) evaluates the residual; f0 = f(x0)."""
+        data = np.zeros(len(self.rows))
+        delta_all = SQRT_EPS * np.maximum(np.abs(x0), scale)
+        for cols, entries in zip(self.columns, self.entries, strict=True):
+            delta = np.zeros_like(x0)
+            delta[cols] = delta_all[cols]
+            try:
+                fp = f(x0 + delta)
+            except DomainError:
+                delta = -delta
+                fp = f(x0 + delta)
+            r = self.rows[entries]
+            data[entries] = (fp[r] - f0[r]) / delta[self.cols[entries]]
+        jac = self.template.copy()
+        jac.data = data
+        return jac

@@ -1,0 +1,169 @@
+"""The flat differential-algebraic system F(t, y, yd) = 0 the solvers see.
+
+It evaluates every group's kernel once per residual call (nodes' properties,
+then elements and control blocks, then node balances, then promoted
+outputs), gives coloured finite-difference Jacobians on the declared
+pattern, and exposes event functions and actions. Solvers use only this
+object's methods and arrays; they never see a component.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from hitecc.assembly.fdjac import ColouredFD
+from hitecc.assembly.layout import Layout
+from hitecc.assembly.pattern import build_pattern
+from hitecc.assembly.view import EvalContext, View
+from hitecc.errors import WorstResidual
+
+
+class EventState:
+    """What an event action may touch: the instance's mode and unknowns."""
+
+    def __init__(self, group, y: np.ndarray):
+        self.group = group
+        self.y = y
+        self.mode = group.mode
+
+    def get(self, unknown: str, index: int) -> float:
+        return float(self.y[self.group.unknown_idx[unknown][index]])
+
+    def set(self, unknown: str, index: int, value: float) -> None:
+        self.y[self.group.unknown_idx[unknown][index]] = value
+
+    def param(self, name: str, index: int):
+        return self.group.params[name][index]
+
+
+class System:
+    def __init__(self, layout: Layout):
+        self.layout = layout
+        self.n = layout.n_unknowns
+        self.scale = layout.scale
+        self.residual_scale = layout.residual_scale
+        self.differential = np.zeros(self.n, dtype=bool)
+        self.freeze = np.zeros(self.n, dtype=bool)
+        self.lower = np.full(self.n, -np.inf)
+        self.upper = np.full(self.n, np.inf)
+        self._set_unknown_attributes()
+        self.pattern = build_pattern(layout)
+        self.fd_full = ColouredFD(self.pattern)
+        self.fd_diff = ColouredFD(self.pattern, self.differential)
+        self.n_colours = self.fd_full.n_colours
+        self.residual_evaluations = 0
+        self.jacobian_evaluations = 0
+        self.node_groups = [g for g in layout.groups if g.kind == "node"]
+        self.other_groups = [g for g in layout.groups if g.kind != "node"]
+
+    def _set_unknown_attributes(self) -> None:
+        for group in self.layout.groups:
+            for uname, decl in group.cls.unknowns.items():
+                idx = group.unknown_idx[uname]
+                lo, hi = decl.bounds
+                if group.kind == "node":
+                    var = next(v for v in self.layout.domains[group.domain].across if v.name == uname)
+                    lo, hi = var.bounds
+                self.lower[idx] = -np.inf if lo is None else lo
+                self.upper[idx] = np.inf if hi is None else hi
+                if decl.differential:
+                    self.differential[idx] = True
+                    for i, spec in enumerate(group.specs):
+                        mode = spec.trim.get(uname, spec.trim.get("*", decl.trim))
+                        self.freeze[idx[i]] = mode == "freeze"
+
+    # -- evaluation ---------------------------------------------------------
+    def evaluate(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False) -> EvalContext:
+        self.residual_evaluations += 1
+        ctx = EvalContext(self.layout, t, y, yd, want_events)
+        for g in self.node_groups:
+            g.component.properties(View(ctx, g))
+        for g in self.other_groups:
+            g.component.evaluate(View(ctx, g))
+        for g in self.node_groups:
+            g.component.evaluate(View(ctx, g))
+        for p in self.layout.promotions:
+            ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
+        return ctx
+
+    def residual(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
+        return self.evaluate(t, y, yd).r
+
+    def jacobians(self, t: float, y: np.ndarray, yd: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """(dF/dy, dF/dyd) by coloured finite differences."""
+        self.jacobian_evaluations += 1
+        r0 = self.residual(t, y, yd)
+        jy = self.fd_full.compute(lambda x: self.residual(t, x, yd), y, r0, self.scale)
+        jyd = self.fd_diff.compute(lambda x: self.residual(t, y, x), yd, r0, self.scale)
+        return jy, jyd
+
+    def mixed_jacobian(self, t: float, y: np.ndarray, yd: np.ndarray, use_yd: np.ndarray) -> sp.csc_matrix:
+        """Jacobian w.r.t. z where z_j = yd_j if use_yd[j] else y_j (trim and re-initialisation)."""
+        self.jacobian_evaluations += 1
+        z0 = np.where(use_yd, yd, y)
+
+        def f(z):
+            return self.residual(t, np.where(use_yd, y, z), np.where(use_yd, z, yd))
+
+        return self.fd_full.compute(f, z0, f(z0), self.scale)
+
+    # -- events -------------------------------------------------------------
+    def event_values(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
+        layout = self.layout
+        if layout.n_events == 0:
+            return np.zeros(0)
+        g = self.evaluate(t, y, yd, want_events=True).events
+        for k, (m, spec, switch) in enumerate(layout.mode_switches):
+            current = spec.values[int(layout.mode_state[m])]
+            applicable = current != switch.to and (not switch.from_values or current in switch.from_values)
+            if not applicable:
+                g[layout.n_component_events + k] = -1.0
+                continue
+            cond = switch.when
+            lhs = t if cond.lhs == "time" else y[layout.variables[cond.lhs].index]
+            g[layout.n_component_events + k] = (lhs - cond.rhs) if cond.op in (">", ">=") else (cond.rhs - lhs)
+        return g
+
+    def apply_events(self, t: float, y: np.ndarray, yd: np.ndarray, fired) -> np.ndarray:
+        y = y.copy()
+        for k in fired:
+            gid, name, inst = self.layout.event_owner[k]
+            if gid >= 0:
+                group = self.layout.groups[gid]
+                group.component.event_action(name, inst, EventState(group, y))
+            else:
+                m, spec, switch = self.layout.mode_switches[inst]
+                self.layout.mode_state[m] = spec.values.index(switch.to)
+        return y
+
+    def event_description(self, k: int) -> str:
+        gid, name, inst = self.layout.event_owner[k]
+        if gid < 0:
+            m, spec, switch = self.layout.mode_switches[inst]
+            return f"modes.{spec.name} -> {switch.to}"
+        group = self.layout.groups[gid]
+        return f"{group.specs[inst].path}: {name}"
+
+    def consistent_init(self, t: float, y: np.ndarray, yd: np.ndarray | None = None):
+        from hitecc.solve.steady import solve_consistent
+
+        return solve_consistent(self, t, y, yd)
+
+    # -- reporting ----------------------------------------------------------
+    def describe_worst(self, r: np.ndarray, count: int = 5) -> list[WorstResidual]:
+        scaled = np.abs(r / self.residual_scale)
+        scaled = np.where(np.isfinite(scaled), scaled, np.inf)
+        order = np.argsort(-scaled)[:count]
+        return [WorstResidual(self.layout.equation_owner[i], self.layout.equation_name[i], float(r[i]),
+                              float(self.residual_scale[i])) for i in order]
+
+    def values(self, ctx: EvalContext) -> dict[str, float]:
+        """Every unknown and every output of one evaluation, by variable path."""
+        out = {name: float(ctx.y[i]) for i, name in enumerate(self.layout.unknown_names)}
+        for path, ref in self.layout.variables.items():
+            if ref.kind == "output":
+                arr = ctx.outputs.get(ref.gid, {}).get(ref.name)
+                if arr is not None:
+                    out[path] = float(arr[ref.instance])
+        return out

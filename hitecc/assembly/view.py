@@ -1,0 +1,133 @@
+"""What a component's `evaluate` sees: numpy arrays over all its instances.
+
+`EvalContext` holds one evaluation's state (time, unknowns, derivatives, the
+residual being filled, accumulated port flows, node properties, outputs and
+event values). `View` is the per-group window onto it that component code
+uses; `PortView` reads a port's node variables and properties.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class EvalContext:
+    """State of one residual evaluation (shared by all groups)."""
+
+    def __init__(self, layout, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False):
+        self.layout = layout
+        self.t = float(t)
+        self.y = y
+        self.yd = yd
+        self.r = np.zeros(layout.n_equations)
+        self.inflow = {d: {name: np.zeros(n) for name in layout.domains[d].through_names()}
+                       for d, n in layout.domain_sizes.items()}
+        self.props: dict[str, dict[str, np.ndarray]] = {d: {} for d in layout.domain_sizes}
+        self.outputs: dict[int, dict[str, np.ndarray]] = {}
+        self.schedule_values = layout.evaluate_schedules(self.t)
+        self.mode_values = layout.global_mode_values()
+        self.events = np.full(layout.n_events, -1.0) if want_events else None
+
+
+class PortView:
+    """A port's node quantities, gathered for every instance of the group."""
+
+    __slots__ = ("_ctx", "_domain", "_nodes", "_across_idx")
+
+    def __init__(self, ctx: EvalContext, domain: str, nodes: np.ndarray):
+        self._ctx = ctx
+        self._domain = domain
+        self._nodes = nodes
+        self._across_idx = ctx.layout.across_idx[domain]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        idx = self._across_idx.get(name)
+        if idx is not None:
+            return self._ctx.y[idx[self._nodes]]
+        props = self._ctx.props[self._domain]
+        if name in props:
+            return props[name][self._nodes]
+        raise AttributeError(f"port has no variable or property {name!r} in domain {self._domain!r}")
+
+    def der(self, name: str) -> np.ndarray:
+        """Time derivative of a node across variable (e.g. a piston port's pressure)."""
+        return self._ctx.yd[self._across_idx[name][self._nodes]]
+
+    @property
+    def node_index(self) -> np.ndarray:
+        return self._nodes
+
+
+class View:
+    """One group's window onto an evaluation: values in, residuals/flows/outputs out."""
+
+    def __init__(self, ctx: EvalContext, group):
+        self.ctx = ctx
+        self.group = group
+        self.n = group.n
+        self.t = ctx.t
+
+    # -- values -----------------------------------------------------------
+    def __getitem__(self, name: str) -> np.ndarray:
+        g = self.group
+        idx = g.unknown_idx.get(name)
+        if idx is not None:
+            return self.ctx.y[idx]
+        slot = g.inputs.get(name)
+        if slot is not None:
+            return slot.values(self.ctx)
+        if name in g.params:
+            return g.params[name]
+        raise KeyError(f"{g.cls.__name__} has no unknown, input or parameter {name!r}")
+
+    def der(self, name: str) -> np.ndarray:
+        """Time derivative of one of the group's own differential unknowns."""
+        return self.ctx.yd[self.group.unknown_idx[name]]
+
+    def port(self, name: str) -> PortView:
+        g = self.group
+        return PortView(self.ctx, g.port_domain[name], g.port_nodes[name])
+
+    @property
+    def mode(self) -> np.ndarray:
+        return self.group.mode
+
+    # node models only ------------------------------------------------------
+    def inflow(self, through: str) -> np.ndarray:
+        """Net flow leaving this node into the connected elements (node models)."""
+        return self.ctx.inflow[self.group.domain][through][self.group.domain_nodes]
+
+    def set_prop(self, name: str, values) -> None:
+        """Publish a node property (density, temperature, ...) for elements to read."""
+        g = self.group
+        props = self.ctx.props[g.domain]
+        arr = props.get(name)
+        if arr is None:
+            arr = np.full(self.ctx.layout.domain_sizes[g.domain], np.nan)
+            props[name] = arr
+        arr[g.domain_nodes] = values
+        self.output(name, values)
+
+    def prop(self, name: str) -> np.ndarray:
+        return self.ctx.props[self.group.domain][name][self.group.domain_nodes]
+
+    # -- results ----------------------------------------------------------
+    def residual(self, equation: str, values) -> None:
+        self.ctx.r[self.group.eq_rows[equation]] = values
+
+    def flow(self, port: str, **through) -> None:
+        g = self.group
+        nodes = g.port_nodes[port]
+        inflow = self.ctx.inflow[g.port_domain[port]]
+        size = len(next(iter(inflow.values())))
+        for name, values in through.items():
+            values = np.broadcast_to(np.asarray(values, dtype=float), (self.n,))
+            inflow[name] += np.bincount(nodes, weights=values, minlength=size)
+
+    def output(self, name: str, values) -> None:
+        out = self.ctx.outputs.setdefault(self.group.gid, {})
+        out[name] = np.broadcast_to(np.asarray(values, dtype=float), (self.n,))
+
+    def event(self, name: str, values) -> None:
+        if self.ctx.events is not None:
+            self.ctx.events[self.group.event_ids[name]] = values

@@ -1,0 +1,70 @@
+"""Base class of every element, node model and control block.
+
+A component class declares, as class attributes, its ports, parameters,
+inputs, unknowns, equations, outputs, modes and events (see
+`hitecc.model.declarations`) and implements `evaluate(v)`, which computes the
+residuals, port flows and outputs of ALL instances of the class at once from
+the numpy arrays of the view `v` (no per-instance Python loop).
+
+Optional hooks:
+- `initial_values(v, init)`: turn user `init:` entries into unknown values;
+- `event_action(name, index, state)`: what happens when an event fires
+  (switch `state.mode[index]`, reset unknowns);
+- `validate(group)`: cross-parameter checks at build time.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from hitecc.model.declarations import Equation, Event, Input, Output, Param, Port, Unknown
+
+
+class Component:
+    """Declarations plus a vectorised `evaluate`; one class serves all instances of a type."""
+
+    type_name: ClassVar[str] = ""
+    kind: ClassVar[str] = "element"  # "element", "node" or "control"
+    domain: ClassVar[str | None] = None  # node models: the domain they serve
+
+    ports: ClassVar[dict[str, Port]] = {}
+    params: ClassVar[dict[str, Param]] = {}
+    inputs: ClassVar[dict[str, Input]] = {}
+    unknowns: ClassVar[dict[str, Unknown]] = {}
+    equations: ClassVar[dict[str, Equation]] = {}
+    outputs: ClassVar[dict[str, Output]] = {}
+    modes: ClassVar[tuple[str, ...]] = ("normal",)
+    events: ClassVar[dict[str, Event]] = {}
+    # The input a `control:` annotation on this element writes to.
+    actuated: ClassVar[str | None] = None
+
+    def evaluate(self, v) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def initial_values(self, v, init: dict) -> None:
+        """Set initial unknown values from the user's `init:` mapping (default: by name)."""
+        for name, values in init.items():
+            v.set_initial(name, values)
+
+    def initial_mode(self, v) -> None:
+        """Pick each instance's starting mode from its initial values (default: mode 0)."""
+
+    def event_action(self, name: str, index: int, state) -> None:
+        """React to event `name` of instance `index` (default: nothing)."""
+
+    @classmethod
+    def validate(cls, group) -> None:
+        """Cross-parameter checks at build time; raise via group.error(...)."""
+
+    @classmethod
+    def check_declarations(cls) -> None:
+        """Catch authoring mistakes early: one name used for two different things."""
+        seen: dict[str, str] = {}
+        for what, table in (("unknown", cls.unknowns), ("input", cls.inputs), ("param", cls.params),
+                            ("output", cls.outputs)):
+            for name in table:
+                if name in seen:
+                    raise TypeError(f"{cls.__name__}: {name!r} is both a {seen[name]} and a {what}")
+                seen[name] = what
+        if not cls.modes:
+            raise TypeError(f"{cls.__name__}: at least one mode is required")

@@ -1,0 +1,72 @@
+"""Physical domains: which across variables live on a node, which through
+variables an element port carries and the node conserves.
+
+The across/through split is the same in every domain (pressure/mass flow,
+temperature/heat flow, speed/torque). Port flows are positive INTO the
+element from the node, so a node's balance is "sum of port flows = -storage
+rate".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    unit: str
+    scale: float
+    bounds: tuple[float | None, float | None] = (None, None)
+    guess: float = 0.0
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Domain:
+    name: str
+    across: tuple[Variable, ...]
+    through: tuple[Variable, ...]
+    doc: str = ""
+
+    def across_names(self) -> list[str]:
+        return [v.name for v in self.across]
+
+    def through_names(self) -> list[str]:
+        return [v.name for v in self.through]
+
+
+DOMAINS: dict[str, Domain] = {
+    "liquid": Domain(
+        "liquid",
+        across=(Variable("p", "Pa", 1e5, (1.0, None), 1e5, "static pressure"),
+                Variable("h", "J/kg", 1e5, (None, None), 0.0, "specific enthalpy")),
+        through=(Variable("m_dot", "kg/s", 1.0, doc="mass flow into the element"),
+                 Variable("H_dot", "W", 1e5, doc="enthalpy flow into the element")),
+        doc="liquid or supercritical fluid: pressure and specific enthalpy",
+    ),
+    "gas": Domain(
+        "gas",
+        across=(Variable("p", "Pa", 1e5, (1.0, None), 1e5, "pressure"),
+                Variable("T", "K", 300.0, (1.0, None), 300.0, "temperature")),
+        through=(Variable("m_dot", "kg/s", 1.0, doc="mass flow into the element"),
+                 Variable("H_dot", "W", 3e5, doc="enthalpy flow into the element")),
+        doc="gas: pressure and temperature (calorically perfect gas model for now)",
+    ),
+    "thermal": Domain(
+        "thermal",
+        across=(Variable("T", "K", 300.0, (1e-3, None), 300.0, "temperature"),),
+        through=(Variable("Q_dot", "W", 1e3, doc="heat flow into the element"),),
+        doc="heat conduction: temperature and heat flow",
+    ),
+    "rotational": Domain(
+        "rotational",
+        across=(Variable("omega", "rad/s", 100.0, (None, None), 0.0, "shaft speed"),),
+        through=(Variable("torque", "N*m", 10.0, doc="torque into the element"),),
+        doc="rotating shafts: speed and torque",
+    ),
+}
+
+
+def domain(name: str) -> Domain:
+    return DOMAINS[name]

@@ -1,0 +1,130 @@
+"""The loaded network: plain, validated, SI-valued specifications.
+
+The loader turns YAML into these records (every value already in SI units,
+every reference checked, each record keeping its source location); the
+assembly turns them into a flat system. Nothing here computes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hitecc.errors import Location
+
+
+@dataclass
+class InputRef:
+    """Where a time-varying input's value comes from.
+
+    kind: "const" (value), "schedule" (name of an entry in `inputs:`),
+    "variable" (a variable path such as `nodes.n1.T`), "mode" (a mode name:
+    value is the index of the mode's current value).
+    """
+
+    kind: str
+    value: float = 0.0
+    name: str = ""
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class ComponentSpec:
+    """One node, element or control block instance."""
+
+    name: str  # short name, e.g. "pump"
+    kind: str  # "node", "element", "control"
+    type_name: str  # registry name
+    params: dict[str, float | str] = field(default_factory=dict)
+    inputs: dict[str, InputRef] = field(default_factory=dict)
+    ports: dict[str, str] = field(default_factory=dict)  # port -> node name
+    init: dict[str, float] = field(default_factory=dict)
+    trim: dict[str, str] = field(default_factory=dict)  # unknown -> "steady" | "freeze"
+    domain: str | None = None
+    location: Location = field(default_factory=Location)
+    param_locations: dict[str, Location] = field(default_factory=dict)
+
+    @property
+    def path(self) -> str:
+        plural = {"node": "nodes", "element": "elements", "control": "controls"}[self.kind]
+        return f"{plural}.{self.name}"
+
+
+@dataclass
+class ScheduleSpec:
+    """A time function declared in `inputs:`: table, ramp, step or constant (SI values)."""
+
+    name: str
+    kind: str  # "constant", "table", "ramp", "step"
+    times: list[float] = field(default_factory=list)
+    values: list[float] = field(default_factory=list)
+    interpolation: str = "linear"  # table: "linear", "previous" (zero-order hold), "pchip"
+    unit: str = "1"
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class Condition:
+    """`lhs op rhs`: lhs is "time" or a variable path; rhs an SI number."""
+
+    lhs: str
+    op: str  # ">" or "<" (">=" and "<=" treated alike for crossing detection)
+    rhs: float
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class ModeSwitch:
+    when: Condition
+    to: str
+    from_values: tuple[str, ...] = ()  # empty: from any other value
+
+
+@dataclass
+class ModeSpec:
+    name: str
+    values: tuple[str, ...]
+    initial: str
+    switches: list[ModeSwitch] = field(default_factory=list)
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class MonitorSpec:
+    name: str
+    variable: str
+    max: float | None = None
+    min: float | None = None
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class SolverSpec:
+    rtol: float = 1e-4
+    atol: float = 1e-6
+    dt_min: float = 1e-10
+    dt_max: float = float("inf")
+    dt_initial: float | None = None
+    t_end: float = 0.0
+    output_interval: float | None = None
+    max_order: int = 5
+    newton_tol: float = 1e-9
+    newton_max_iter: int = 50
+    event_tol: float = 1e-9
+    transient: bool = True
+
+
+@dataclass
+class Network:
+    name: str
+    file: str
+    nodes: list[ComponentSpec] = field(default_factory=list)
+    elements: list[ComponentSpec] = field(default_factory=list)
+    controls: list[ComponentSpec] = field(default_factory=list)
+    schedules: dict[str, ScheduleSpec] = field(default_factory=dict)
+    modes: dict[str, ModeSpec] = field(default_factory=dict)
+    monitors: list[MonitorSpec] = field(default_factory=list)
+    solver: SolverSpec = field(default_factory=SolverSpec)
+    log_variables: list[str] | None = None  # None: record everything
+
+    def components(self) -> list[ComponentSpec]:
+        return self.nodes + self.elements + self.controls

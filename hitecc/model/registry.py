@@ -1,0 +1,82 @@
+"""Registry mapping YAML `type:` names to component classes.
+
+Like Cantera's factory: names, aliases, deprecated aliases (which warn), and
+an "unknown type" answer with the closest names. Library modules register
+their classes with the `register` decorator; `load_library()` imports them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import warnings
+
+from hitecc.model.component import Component
+
+_TYPES: dict[str, dict[str, type[Component]]] = {"element": {}, "node": {}, "control": {}}
+_ALIASES: dict[str, dict[str, tuple[str, bool]]] = {"element": {}, "node": {}, "control": {}}
+_LOADED = False
+
+LIBRARY_MODULES = (
+    "hitecc.library.liquid.fluids",
+    "hitecc.library.liquid.nodes",
+    "hitecc.library.liquid.elements",
+    "hitecc.library.thermal.elements",
+    "hitecc.library.gas.nodes",
+    "hitecc.library.gas.elements",
+    "hitecc.library.mechanical.elements",
+    "hitecc.library.controls.blocks",
+)
+
+
+def register(type_name: str, *, aliases: tuple[str, ...] = (), deprecated: tuple[str, ...] = ()):
+    """Class decorator: register a component under `type_name` (its kind from the class)."""
+
+    def deco(cls: type[Component]) -> type[Component]:
+        kind = cls.kind
+        table = _TYPES[kind]
+        if type_name in table and table[type_name] is not cls:
+            raise ValueError(f"{kind} type {type_name!r} registered twice")
+        cls.type_name = type_name
+        cls.check_declarations()
+        table[type_name] = cls
+        for alias in aliases:
+            _ALIASES[kind][alias] = (type_name, False)
+        for alias in deprecated:
+            _ALIASES[kind][alias] = (type_name, True)
+        return cls
+
+    return deco
+
+
+def load_library() -> None:
+    """Import every library module once so their classes register."""
+    global _LOADED
+    if _LOADED:
+        return
+    for module in LIBRARY_MODULES:
+        importlib.import_module(module)
+    _LOADED = True
+
+
+def names(kind: str) -> list[str]:
+    load_library()
+    return sorted(_TYPES[kind]) + sorted(a for a, (_, dep) in _ALIASES[kind].items() if not dep)
+
+
+def lookup(kind: str, type_name: str) -> type[Component] | None:
+    """The class for `type_name`, following aliases; None if unknown."""
+    load_library()
+    if type_name in _TYPES[kind]:
+        return _TYPES[kind][type_name]
+    if type_name in _ALIASES[kind]:
+        target, deprecated = _ALIASES[kind][type_name]
+        if deprecated:
+            warnings.warn(f"{kind} type {type_name!r} is deprecated. Use {target!r} instead.",
+                          DeprecationWarning, stacklevel=2)
+        return _TYPES[kind][target]
+    return None
+
+
+def all_types(kind: str) -> dict[str, type[Component]]:
+    load_library()
+    return dict(_TYPES[kind])
