@@ -208,3 +208,22 @@ def to_si_list(values, unit: str | None, si_unit: str, doc=None, path=(), what: 
             out[i] = to_si(item, si_unit, doc=doc, path=ipath, what=what)
     return out
 
+
+
+def to_si_base(value, *, doc=None, path=(), what: str = "") -> float:
+    """Convert a number or quantity of ANY dimension to SI base units (control signals).
+
+    Control blocks are dimension-agnostic: a PI's set point may be "550 K" or
+    "4 MPa"; the block works on the SI magnitude either way.
+    """
+    _check_number_type(value, "1", doc, path, what)
+    if not isinstance(value, str):
+        return float(value)
+    m = _QUANTITY_RE.fullmatch(value)
+    if m is None:
+        raise _fail(doc, path, f"cannot read '{value}' as a quantity: expected a number followed by a unit")
+    number, unit_text = float(m.group(1)), m.group(2)
+    if not unit_text:
+        return number
+    unit = _parse_unit(unit_text, value, doc, path, what)
+    return float(registry().Quantity(number, unit).to_base_units().magnitude)

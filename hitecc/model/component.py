@@ -38,16 +38,22 @@ class Component:
     # The input a `control:` annotation on this element writes to.
     actuated: ClassVar[str | None] = None
 
+    # node models: YAML `boundary:` keys -> input names
+    boundary_keys: ClassVar[dict[str, str]] = {}
+
     def evaluate(self, v) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def initial_values(self, v, init: dict) -> None:
-        """Set initial unknown values from the user's `init:` mapping (default: by name)."""
-        for name, values in init.items():
-            v.set_initial(name, values)
+    def properties(self, v) -> None:
+        """Node models: publish properties before the elements run (default: none)."""
 
-    def initial_mode(self, v) -> None:
-        """Pick each instance's starting mode from its initial values (default: mode 0)."""
+    def initial_values(self, v, init: dict) -> None:
+        """Set one instance's initial unknowns from its `init:` mapping (default: by name).
+
+        `v` is an InitView: `v.instance`, `v.group`, `v.param(name)`, `v.set_initial(name, value)`.
+        """
+        for name, value in init.items():
+            v.set_initial(name, value)
 
     def event_action(self, name: str, index: int, state) -> None:
         """React to event `name` of instance `index` (default: nothing)."""

@@ -17,7 +17,6 @@ _ALIASES: dict[str, dict[str, tuple[str, bool]]] = {"element": {}, "node": {}, "
 _LOADED = False
 
 LIBRARY_MODULES = (
-    "hitecc.library.liquid.fluids",
     "hitecc.library.liquid.nodes",
     "hitecc.library.liquid.elements",
     "hitecc.library.thermal.elements",

@@ -1,0 +1,104 @@
+"""Structural checks before any Newton iteration, each naming what is wrong.
+
+- equation and unknown counts, and a maximum matching on the Jacobian
+  pattern (structural rank) naming the unmatched equations and unknowns;
+- the index-1 test: with differential values held, the algebraic unknowns and
+  all derivatives must be structurally determined by the equations (the
+  consistent-initialisation Jacobian is structurally nonsingular); if not, the
+  system has differentiation index above 1 and the unmatched equations are the
+  constraints responsible;
+- every connected sub-network of a domain has a reference (a boundary or a
+  storage node), so its pressure or temperature level is defined.
+"""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import maximum_bipartite_matching
+
+from hitecc.errors import InputError, Location
+
+
+def _names(items, limit=8) -> str:
+    items = list(items)
+    text = ", ".join(items[:limit])
+    return text + (f" (+{len(items) - limit} more)" if len(items) > limit else "")
+
+
+def _unmatched(pattern: sp.csr_matrix):
+    """(unmatched rows, unmatched columns) of a maximum matching."""
+    match = maximum_bipartite_matching(sp.csr_matrix(pattern), perm_type="column")  # row -> column
+    rows = np.flatnonzero(match < 0)
+    used = np.zeros(pattern.shape[1], dtype=bool)
+    used[match[match >= 0]] = True
+    return rows, np.flatnonzero(~used)
+
+
+def check_structure(system, file: str) -> None:
+    layout = system.layout
+    loc = Location(file)
+    eq_names = [f"{o}.{e}" for o, e in zip(layout.equation_owner, layout.equation_name, strict=True)]
+    if layout.n_unknowns != layout.n_equations:
+        raise InputError(f"the network has {layout.n_unknowns} unknowns but {layout.n_equations} equations",
+                         loc, allowed="as many equations as unknowns")
+    pattern = sp.csr_matrix(system.pattern)
+    rows, cols = _unmatched(pattern)
+    if len(rows) or len(cols):
+        raise InputError(
+            "structurally singular network: equations "
+            f"[{_names(eq_names[i] for i in rows)}] cannot determine unknowns "
+            f"[{_names(layout.unknown_names[j] for j in cols)}]", loc,
+            allowed="each unknown determined by one equation (check for a missing boundary, or two "
+                    "elements fixing the same variable)")
+    _check_index(system, pattern, eq_names, loc)
+
+
+def _check_index(system, pattern, eq_names, loc) -> None:
+    """Structural index-1 test on [dF/dy_algebraic | dF/dyd_differential]."""
+    diff = system.differential
+    jyd_pattern = _derivative_pattern(system)
+    mixed = pattern.multiply(sp.csr_matrix((~diff).astype(float))) + jyd_pattern
+    mixed = sp.csr_matrix(mixed)
+    mixed.data[:] = 1
+    rows, cols = _unmatched(mixed)
+    if len(rows) or len(cols):
+        raise InputError(
+            "differentiation index above 1: the constraints "
+            f"[{_names(eq_names[i] for i in rows)}] fix differential states "
+            f"[{_names(system.layout.unknown_names[j] for j in cols)}] algebraically "
+            "(a rigid constraint between storages)", loc,
+            allowed="index-1 networks only: add compliance (a volume, a capacity) or use reduced coordinates")
+
+
+def _derivative_pattern(system) -> sp.csr_matrix:
+    """Structure of dF/dyd, probed numerically at the initial point (zeros dropped)."""
+    y0 = system.initial_y
+    jy, jyd = system.jacobians(0.0, y0, np.zeros_like(y0))
+    del jy
+    jyd = sp.csr_matrix(jyd)
+    jyd.data = (np.abs(jyd.data) > 0).astype(float)
+    jyd.eliminate_zeros()
+    return jyd
+
+
+def check_references(network, file: str) -> None:
+    """Each connected sub-network of a domain needs a boundary or storage node."""
+    graph = nx.Graph()
+    kinds = {n.name: n.type_name for n in network.nodes}
+    domain = {n.name: n.domain for n in network.nodes}
+    location = {n.name: n.location for n in network.nodes}
+    for n in network.nodes:
+        graph.add_node(n.name)
+    for e in network.elements:
+        nodes = list(e.ports.values())
+        for a, b in zip(nodes, nodes[1:], strict=False):
+            if domain[a] == domain[b]:
+                graph.add_edge(a, b)
+    for component in nx.connected_components(graph):
+        if not any(not kinds[n].endswith("-junction") for n in component):
+            names = sorted(component)
+            raise InputError(f"floating sub-network with no reference: nodes [{_names(names)}] have no "
+                             "boundary or storage node, so their level is undefined", location[names[0]],
+                             allowed="add a boundary (boundary: {...}) or storage node to it")

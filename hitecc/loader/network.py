@@ -1,0 +1,563 @@
+"""Turn a located YAML document into a validated, SI-valued Network.
+
+Every check names the file, line, column and YAML path, says what is wrong
+and what is allowed, and suggests close names. Nothing past this module
+sees raw YAML or units.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from hitecc.errors import InputError, did_you_mean
+from hitecc.loader.checks import check_choice, check_keys, check_mapping, check_name
+from hitecc.loader.yaml_doc import Doc, load_yaml
+from hitecc.model import registry
+from hitecc.model.declarations import Input, Param
+from hitecc.model.domains import DOMAINS
+from hitecc.model.network import (
+    ComponentSpec,
+    Condition,
+    InputRef,
+    ModeSpec,
+    ModeSwitch,
+    MonitorSpec,
+    Network,
+    ScheduleSpec,
+    SolverSpec,
+)
+from hitecc.units import to_si, to_si_base, to_si_list
+
+FORMAT_VERSION = 1
+TOP_KEYS = ("format-version", "name", "description", "nodes", "elements", "controls", "inputs", "modes",
+            "monitors", "solver", "log")
+NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "description")
+ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
+CONTROL_KEYS = ("type", "actuates", "init", "description")
+STORAGE_MODEL = {"liquid": "liquid-volume", "gas": "gas-volume", "thermal": "thermal-capacity",
+                 "rotational": "rotational-inertia"}
+SOLVER_KEYS = {"rtol": "1", "atol": "1", "dt_min": "s", "dt_max": "s", "dt_initial": "s", "t_end": "s",
+               "output_interval": "s", "max_order": "1", "newton_tol": "1", "newton_max_iter": "1",
+               "event_tol": "s", "transient": None}
+CONDITION_RE = re.compile(r"^\s*([A-Za-z_][\w.\-]*)\s*(>=|<=|>|<)\s*(.+?)\s*$")
+
+
+def load_network(path: str | Path, overrides: list[str] | None = None) -> Network:
+    """Load, apply `--set PATH=VALUE` overrides, and validate a network file."""
+    doc = load_yaml(path)
+    apply_overrides(doc, overrides or [])
+    return NetworkBuilder(doc).build()
+
+
+def apply_overrides(doc: Doc, overrides: list[str]) -> None:
+    """`elements.pipe1.length=3 m`: set a value in the document before validation."""
+    for text in overrides:
+        if "=" not in text:
+            raise InputError(f"--set {text!r}: expected PATH=VALUE", doc.loc(()),
+                             allowed="e.g. --set elements.pipe1.length=3m")
+        key, value = text.split("=", 1)
+        parts = key.strip().split(".")
+        node = doc.data
+        for k, part in enumerate(parts[:-1]):
+            if not isinstance(node, dict) or part not in node:
+                here = ".".join(parts[:k + 1])
+                options = list(node) if isinstance(node, dict) else []
+                raise InputError(f"--set {key}: no entry {here!r} in the network", doc.loc(tuple(parts[:k])),
+                                 suggestions=did_you_mean(part, options))
+            node = node[part]
+        if not isinstance(node, dict):
+            raise InputError(f"--set {key}: {'.'.join(parts[:-1])!r} is not a mapping", doc.loc(tuple(parts[:-1])))
+        node[parts[-1]] = _parse_scalar(value.strip())
+
+
+def _parse_scalar(text: str):
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
+class NetworkBuilder:
+    def __init__(self, doc: Doc):
+        self.doc = doc
+        self.data = doc.data
+        self.net = Network(name=Path(doc.file).stem, file=str(doc.file))
+        self.node_specs: dict[str, ComponentSpec] = {}
+        self.element_specs: dict[str, ComponentSpec] = {}
+        self.control_specs: dict[str, ComponentSpec] = {}
+        self.pending_monitors: list = []
+
+    def err(self, message, path, key=False, allowed=None, suggestions=None) -> InputError:
+        return self.doc.error(message, tuple(path), key=key, allowed=allowed, suggestions=suggestions)
+
+    # ------------------------------------------------------------------
+    def build(self) -> Network:
+        check_keys(self.doc, (), self.data, TOP_KEYS, required=("format-version",))
+        version = self.data["format-version"]
+        if version != FORMAT_VERSION:
+            raise self.err(f"unsupported format-version {version!r}", ("format-version",),
+                           allowed=str(FORMAT_VERSION))
+        if "name" in self.data:
+            self.net.name = str(self.data["name"])
+        self._schedules()
+        self._modes()
+        self._nodes()
+        self._elements()
+        self._controls()
+        self._monitors()
+        self._solver()
+        self._log()
+        self._check_ports_used()
+        return self.net
+
+    # -- inputs (schedules) ----------------------------------------------
+    def _schedules(self) -> None:
+        section = check_mapping(self.doc, ("inputs",), self.data.get("inputs", {}) or {})
+        for name, body in section.items():
+            path = ("inputs", name)
+            check_name(self.doc, path, name, "input name")
+            self.net.schedules[name] = self._schedule(name, body, path)
+
+    def _schedule(self, name: str, body, path) -> ScheduleSpec:
+        doc = self.doc
+        if not isinstance(body, dict):  # a bare constant
+            return ScheduleSpec(name, "constant", values=[to_si_base(body, doc=doc, path=path)],
+                                location=doc.loc(path))
+        kinds = ("constant", "table", "ramp", "step")
+        present = [k for k in kinds if k in body]
+        check_keys(doc, path, body, kinds + ("unit", "interpolation", "description"))
+        if len(present) != 1:
+            raise self.err("an input needs exactly one of constant, table, ramp, step", path,
+                           allowed=", ".join(kinds))
+        kind = present[0]
+        unit = body.get("unit")
+        conv = self._converter(unit, path + ("unit",))
+        loc = doc.loc(path)
+        if kind == "constant":
+            return ScheduleSpec(name, kind, values=[conv(body["constant"], path + ("constant",))], location=loc)
+        spec = check_mapping(doc, path + (kind,), body[kind])
+        if kind == "table":
+            check_keys(doc, path + (kind,), spec, ("time", "value"), required=("time", "value"))
+            times = to_si_list(spec["time"], None, "s", doc=doc, path=path + (kind, "time"))
+            values = [conv(x, path + (kind, "value", i)) for i, x in enumerate(_as_list(doc, spec["value"],
+                                                                                    path + (kind, "value")))]
+            if len(times) != len(values) or len(times) == 0:
+                raise self.err(f"table has {len(times)} times and {len(values)} values", path + (kind,),
+                               allowed="equally long, non-empty lists")
+            for i in range(1, len(times)):
+                if times[i] <= times[i - 1]:
+                    raise self.err("table times must increase strictly", path + (kind, "time", i))
+            interp = check_choice(doc, path + ("interpolation",), body.get("interpolation", "linear"),
+                                  ("linear", "previous", "pchip"), "interpolation")
+            return ScheduleSpec(name, kind, list(times), values, interp, location=loc)
+        if kind == "ramp":
+            check_keys(doc, path + (kind,), spec, ("from", "to", "start", "duration"),
+                       required=("from", "to", "duration"))
+            start = to_si(spec.get("start", 0.0), "s", doc=doc, path=path + (kind, "start"))
+            duration = to_si(spec["duration"], "s", doc=doc, path=path + (kind, "duration"))
+            if duration <= 0:
+                raise self.err("ramp duration must be > 0", path + (kind, "duration"))
+            return ScheduleSpec(name, kind, [start, start + duration],
+                                [conv(spec["from"], path + (kind, "from")), conv(spec["to"], path + (kind, "to"))],
+                                location=loc)
+        check_keys(doc, path + (kind,), spec, ("from", "to", "at"), required=("from", "to", "at"))
+        return ScheduleSpec(name, kind, [to_si(spec["at"], "s", doc=doc, path=path + (kind, "at"))],
+                            [conv(spec["from"], path + (kind, "from")), conv(spec["to"], path + (kind, "to"))],
+                            location=loc)
+
+    def _converter(self, unit, unit_path):
+        """Value converter for schedule entries: bare numbers in `unit` if given, else SI."""
+        doc = self.doc
+        if unit is None:
+            return lambda x, p: to_si_base(x, doc=doc, path=p)
+        if not isinstance(unit, str):
+            raise self.err("unit must be a string such as 'bar'", unit_path)
+        to_si_base(f"1 {unit}", doc=doc, path=unit_path)  # validates the unit itself
+
+        def conv(x, p):
+            if isinstance(x, str):
+                return to_si_base(x, doc=doc, path=p)
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise self.err("expected a number", p)
+            return to_si_base(f"{float(x)!r} {unit}", doc=doc, path=p)
+
+        return conv
+
+    # -- modes --------------------------------------------------------------
+    def _modes(self) -> None:
+        section = check_mapping(self.doc, ("modes",), self.data.get("modes", {}) or {})
+        for name, body in section.items():
+            path = ("modes", name)
+            check_name(self.doc, path, name, "mode name")
+            body = check_mapping(self.doc, path, body)
+            check_keys(self.doc, path, body, ("values", "initial", "switch", "description"), required=("initial",))
+            values = tuple(str(v) for v in body.get("values", ["on", "off"]))
+            initial = str(body["initial"])
+            check_choice(self.doc, path + ("initial",), initial, values, "mode value")
+            switches = []
+            for k, sw in enumerate(body.get("switch", []) or []):
+                sp = path + ("switch", k)
+                sw = check_mapping(self.doc, sp, sw)
+                check_keys(self.doc, sp, sw, ("when", "to", "from"), required=("when", "to"))
+                to = check_choice(self.doc, sp + ("to",), str(sw["to"]), values, "mode value")
+                frm = sw.get("from", [])
+                frm = tuple(str(x) for x in (frm if isinstance(frm, list) else [frm]))
+                for f in frm:
+                    check_choice(self.doc, sp + ("from",), f, values, "mode value")
+                switches.append(ModeSwitch(self._condition(sw["when"], sp + ("when",)), to, frm))
+            self.net.modes[name] = ModeSpec(name, values, initial, switches, self.doc.loc(path))
+
+    def _condition(self, text, path) -> Condition:
+        m = CONDITION_RE.match(str(text))
+        if not m:
+            raise self.err(f"cannot read condition {text!r}", path,
+                           allowed="'<time | variable path> <op> <value>', op one of > < >= <=, "
+                                   "e.g. 'time > 5 s'")
+        lhs, op, rhs = m.groups()
+        if lhs == "time":
+            value = to_si(rhs, "s", doc=self.doc, path=path)
+        else:
+            value = to_si_base(rhs, doc=self.doc, path=path)
+            self.pending_monitors.append((lhs, path))
+        return Condition(lhs, op, value, self.doc.loc(path))
+
+    # -- nodes ------------------------------------------------------------
+    def _nodes(self) -> None:
+        section = check_mapping(self.doc, ("nodes",), self.data.get("nodes", {}) or {})
+        if not section:
+            raise self.err("a network needs at least one node", ("nodes",) if "nodes" in self.data else ())
+        for name, body in section.items():
+            path = ("nodes", name)
+            check_name(self.doc, path, name, "node name")
+            body = check_mapping(self.doc, path, body)
+            if "domain" not in body:
+                raise self.err("missing required key 'domain'", path, allowed=", ".join(DOMAINS))
+            domain = check_choice(self.doc, path + ("domain",), body["domain"], list(DOMAINS), "domain")
+            model = self._node_model(body, path, domain)
+            cls = registry.lookup("node", model)
+            extra = [k for k in cls.params]
+            check_keys(self.doc, path, body, NODE_KEYS + tuple(extra))
+            spec = ComponentSpec(name, "node", model, domain=domain, location=self.doc.loc(path, key=True))
+            for pname in cls.params:
+                if pname in body:
+                    self._set_param(spec, cls.params[pname], pname, body[pname], path + (pname,))
+            storage = body.get("storage")
+            if isinstance(storage, dict):
+                check_keys(self.doc, path + ("storage",), storage, [p for p in cls.params if p not in body])
+                for pname, value in storage.items():
+                    self._set_param(spec, cls.params[pname], pname, value, path + ("storage", pname))
+            boundary = body.get("boundary")
+            if isinstance(boundary, dict):
+                check_keys(self.doc, path + ("boundary",), boundary, cls.boundary_keys,
+                           required=cls.boundary_keys)
+                for key, value in boundary.items():
+                    iname = cls.boundary_keys[key]
+                    spec.inputs[iname] = self._input_ref(spec, cls.inputs[iname], value, path + ("boundary", key),
+                                                         signal=False)
+            self._fill_params(spec, cls, path)
+            self._init_and_trim(spec, cls, body, path, allowed_init=self._node_init_keys(domain))
+            self.node_specs[name] = spec
+            self.net.nodes.append(spec)
+
+    def _node_model(self, body, path, domain) -> str:
+        if "model" in body:
+            names = [n for n in registry.names("node") if n.startswith(domain + "-")]
+            return check_choice(self.doc, path + ("model",), body["model"], names, "node model")
+        if "storage" in body and "boundary" in body:
+            raise self.err("a node is either storage or boundary, not both", path)
+        if "storage" in body:
+            check_mapping(self.doc, path + ("storage",), body["storage"])
+            return STORAGE_MODEL[domain]
+        if "boundary" in body:
+            check_mapping(self.doc, path + ("boundary",), body["boundary"])
+            return f"{domain}-boundary"
+        return f"{domain}-junction"
+
+    @staticmethod
+    def _node_init_keys(domain: str) -> list[str]:
+        keys = DOMAINS[domain].across_names()
+        if domain == "liquid":
+            keys.append("T")
+        return keys
+
+    # -- elements -----------------------------------------------------------
+    def _elements(self) -> None:
+        section = check_mapping(self.doc, ("elements",), self.data.get("elements", {}) or {})
+        for name, body in section.items():
+            path = ("elements", name)
+            check_name(self.doc, path, name, "element name")
+            if name in self.node_specs:
+                raise self.err(f"duplicate name {name!r}: already used by a node", path, key=True)
+            body = check_mapping(self.doc, path, body)
+            cls = self._type(body, path, "element")
+            check_keys(self.doc, path, body, ELEMENT_KEYS + tuple(cls.params) + tuple(cls.inputs),
+                       required=("type", "ports") if cls.ports else ("type",))
+            spec = ComponentSpec(name, "element", cls.type_name, location=self.doc.loc(path, key=True))
+            self._ports(spec, cls, body.get("ports", {}), path + ("ports",))
+            self._values(spec, cls, body, path, signal=False)
+            self._init_and_trim(spec, cls, body, path, allowed_init=list(cls.unknowns))
+            self.element_specs[name] = spec
+            self.net.elements.append(spec)
+            if "control" in body:
+                self._annotation(spec, cls, body["control"], path + ("control",))
+
+    def _type(self, body, path, kind):
+        tname = body.get("type")
+        if tname is None:
+            raise self.err("missing required key 'type'", path, allowed=", ".join(registry.names(kind)))
+        tname = check_choice(self.doc, path + ("type",), tname, registry.names(kind), f"{kind} type")
+        return registry.lookup(kind, tname)
+
+    def _ports(self, spec, cls, ports, path) -> None:
+        ports = check_mapping(self.doc, path, ports)
+        check_keys(self.doc, path, ports, cls.ports,
+                   required=[p for p, d in cls.ports.items() if not d.optional])
+        for pname, node in ports.items():
+            ppath = path + (pname,)
+            if node not in self.node_specs:
+                raise self.err(f"unknown node {node!r} on port {pname!r}", ppath,
+                               allowed="a name from nodes:", suggestions=did_you_mean(node, self.node_specs))
+            want = cls.ports[pname].domain
+            have = self.node_specs[node].domain
+            if want != have:
+                raise self.err(f"domain mismatch: port {pname!r} of {cls.type_name} is {want}, node {node!r} "
+                               f"is {have}", ppath, allowed=f"a {want} node")
+            spec.ports[pname] = node
+
+    def _annotation(self, element: ComponentSpec, ecls, body, path) -> None:
+        body = check_mapping(self.doc, path, body)
+        if ecls.actuated is None:
+            raise self.err(f"element type {ecls.type_name} has no actuated input for a control", path)
+        target = body.get("actuates", f"elements.{element.name}.{ecls.actuated}")
+        self._control(element.name, dict(body, actuates=target), path)
+
+    # -- controls -------------------------------------------------------------
+    def _controls(self) -> None:
+        section = check_mapping(self.doc, ("controls",), self.data.get("controls", {}) or {})
+        for name, body in section.items():
+            path = ("controls", name)
+            check_name(self.doc, path, name, "control name")
+            self._control(name, check_mapping(self.doc, path, body), path)
+
+    def _control(self, name, body, path) -> None:
+        if name in self.control_specs:
+            raise self.err(f"duplicate control name {name!r}", path, key=True)
+        cls = self._type(body, path, "control")
+        check_keys(self.doc, path, body, CONTROL_KEYS + tuple(cls.params) + tuple(cls.inputs), required=("type",))
+        spec = ComponentSpec(name, "control", cls.type_name, location=self.doc.loc(path, key=True))
+        self._values(spec, cls, body, path, signal=True)
+        self._init_and_trim(spec, cls, body, path, allowed_init=list(cls.unknowns))
+        self.control_specs[name] = spec
+        self.net.controls.append(spec)
+        if "actuates" in body:
+            self._actuate(spec, cls, body["actuates"], path + ("actuates",))
+
+    def _actuate(self, spec, cls, target, path) -> None:
+        parts = str(target).split(".")
+        if len(parts) != 3 or parts[0] != "elements":
+            raise self.err(f"cannot actuate {target!r}", path, allowed="elements.<element>.<input>")
+        _, ename, iname = parts
+        if ename not in self.element_specs:
+            raise self.err(f"unknown element {ename!r}", path, suggestions=did_you_mean(ename, self.element_specs))
+        element = self.element_specs[ename]
+        ecls = registry.lookup("element", element.type_name)
+        if iname not in ecls.inputs:
+            raise self.err(f"{ecls.type_name} has no input {iname!r}", path, allowed=", ".join(ecls.inputs),
+                           suggestions=did_you_mean(iname, ecls.inputs))
+        element.inputs[iname] = InputRef("variable", name=f"controls.{spec.name}.{cls.signal}",
+                                         location=self.doc.loc(path))
+
+    # -- values -----------------------------------------------------------
+    def _values(self, spec, cls, body, path, signal: bool) -> None:
+        for key, value in body.items():
+            if key in cls.params:
+                self._set_param(spec, cls.params[key], key, value, path + (key,), signal)
+            elif key in cls.inputs:
+                spec.inputs[key] = self._input_ref(spec, cls.inputs[key], value, path + (key,), signal)
+        self._fill_params(spec, cls, path)
+
+    def _fill_params(self, spec, cls, path) -> None:
+        for pname, decl in cls.params.items():
+            if pname not in spec.params:
+                if decl.default is None:
+                    raise self.err(f"missing required parameter {pname!r} ({decl.doc or decl.unit})", path,
+                                   allowed=f"{pname}: <value in {decl.unit}>")
+                spec.params[pname] = decl.default
+
+    def _set_param(self, spec, decl: Param, name, value, path, signal: bool = False) -> None:
+        doc = self.doc
+        spec.param_locations[name] = doc.loc(path)
+        if decl.choices is not None:
+            spec.params[name] = check_choice(doc, path, value, decl.choices, name)
+            return
+        if signal and decl.unit == "1":
+            number = to_si_base(value, doc=doc, path=path)
+        else:
+            number = to_si(value, decl.unit, doc=doc, path=path)
+        self._bounds(number, decl.bounds, decl.strictly_positive, decl.unit, name, path)
+        spec.params[name] = number
+
+    def _bounds(self, number, bounds, strict, unit, name, path) -> None:
+        lo, hi = bounds
+        shown = "" if unit == "1" else f" {unit}"
+        if strict and number <= 0:
+            raise self.err(f"{name} must be > 0, got {number:g}{shown}", path, allowed=f"{name} > 0{shown}")
+        if lo is not None and number < lo:
+            raise self.err(f"{name} = {number:g}{shown} is below the lower bound {lo:g}{shown}", path,
+                           allowed=f"{name} >= {lo:g}{shown}")
+        if hi is not None and number > hi:
+            raise self.err(f"{name} = {number:g}{shown} is above the upper bound {hi:g}{shown}", path,
+                           allowed=f"{name} <= {hi:g}{shown}")
+
+    def _input_ref(self, spec, decl: Input, value, path, signal: bool) -> InputRef:
+        doc = self.doc
+        loc = doc.loc(path)
+        if isinstance(value, str) and value.startswith("inputs."):
+            name = value[len("inputs."):]
+            if name not in self.net.schedules:
+                raise self.err(f"unknown input {value!r}", path, allowed="a name from inputs:",
+                               suggestions=did_you_mean(name, self.net.schedules))
+            return InputRef("schedule", name=name, location=loc)
+        if isinstance(value, str) and value.startswith("modes."):
+            name = value[len("modes."):]
+            if name not in self.net.modes:
+                raise self.err(f"unknown mode {value!r}", path, suggestions=did_you_mean(name, self.net.modes))
+            return InputRef("mode", name=name, location=loc)
+        if isinstance(value, dict):
+            if set(value) == {"from"}:
+                self.pending_monitors.append((str(value["from"]), path + ("from",)))
+                return InputRef("variable", name=str(value["from"]), location=doc.loc(path + ("from",)))
+            sched_name = f"{spec.path}.{path[-1]}"
+            self.net.schedules[sched_name] = self._schedule(sched_name, value, path)
+            return InputRef("schedule", name=sched_name, location=loc)
+        if signal and decl.unit == "1":
+            number = to_si_base(value, doc=doc, path=path)
+        else:
+            number = to_si(value, decl.unit, doc=doc, path=path)
+        self._bounds(number, decl.bounds, False, decl.unit, path[-1], path)
+        return InputRef("const", value=number, location=loc)
+
+    def _init_and_trim(self, spec, cls, body, path, allowed_init) -> None:
+        init = body.get("init")
+        if init is not None:
+            init = check_mapping(self.doc, path + ("init",), init)
+            check_keys(self.doc, path + ("init",), init, allowed_init)
+            for key, value in init.items():
+                unit = self._init_unit(spec, cls, key)
+                if spec.kind == "control":
+                    spec.init[key] = to_si_base(value, doc=self.doc, path=path + ("init", key))
+                else:
+                    spec.init[key] = to_si(value, unit, doc=self.doc, path=path + ("init", key))
+        trim = body.get("trim")
+        if trim is not None:
+            differential = [u for u, d in cls.unknowns.items() if d.differential]
+            if isinstance(trim, str):
+                check_choice(self.doc, path + ("trim",), trim, ("freeze", "steady"), "trim")
+                spec.trim["*"] = trim
+            else:
+                trim = check_mapping(self.doc, path + ("trim",), trim)
+                check_keys(self.doc, path + ("trim",), trim, differential)
+                for key, mode in trim.items():
+                    spec.trim[key] = check_choice(self.doc, path + ("trim", key), mode, ("freeze", "steady"),
+                                                  "trim")
+
+    @staticmethod
+    def _init_unit(spec, cls, key) -> str:
+        if key in cls.unknowns:
+            return cls.unknowns[key].unit
+        return "K" if key == "T" else "1"
+
+    # -- monitors, solver, log -----------------------------------------------
+    def _monitors(self) -> None:
+        section = check_mapping(self.doc, ("monitors",), self.data.get("monitors", {}) or {})
+        for name, body in section.items():
+            path = ("monitors", name)
+            check_name(self.doc, path, name, "monitor name")
+            body = check_mapping(self.doc, path, body)
+            check_keys(self.doc, path, body, ("variable", "max", "min", "description"), required=("variable",))
+            if "max" not in body and "min" not in body:
+                raise self.err("a monitor needs max, min or both", path, allowed="max: <value>, min: <value>")
+            variable = str(body["variable"])
+            unit = self.check_variable(variable, path + ("variable",))
+            lim = {}
+            for key in ("max", "min"):
+                if key in body:
+                    lim[key] = (to_si(body[key], unit, doc=self.doc, path=path + (key,)) if unit
+                                else to_si_base(body[key], doc=self.doc, path=path + (key,)))
+            self.net.monitors.append(MonitorSpec(name, variable, lim.get("max"), lim.get("min"), self.doc.loc(path)))
+        for variable, path in self.pending_monitors:
+            self.check_variable(variable, path)
+
+    def check_variable(self, variable: str, path) -> str | None:
+        """Validate a variable path against the declarations; return its SI unit."""
+        parts = variable.split(".")
+        tables = {"nodes": self.node_specs, "elements": self.element_specs, "controls": self.control_specs}
+        if len(parts) != 3 or parts[0] not in tables:
+            raise self.err(f"cannot read variable path {variable!r}", path,
+                           allowed="nodes.<node>.<var>, elements.<element>.<var>, controls.<control>.<signal>")
+        section, name, var = parts
+        specs = tables[section]
+        if name not in specs:
+            raise self.err(f"unknown {section[:-1]} {name!r} in {variable!r}", path,
+                           suggestions=did_you_mean(name, specs))
+        spec = specs[name]
+        cls = registry.lookup(spec.kind, spec.type_name)
+        names = {**{u: d.unit for u, d in cls.unknowns.items()}, **{o: d.unit for o, d in cls.outputs.items()}}
+        if var not in names:
+            raise self.err(f"{spec.type_name} {name!r} has no variable {var!r}", path,
+                           allowed=", ".join(sorted(names)), suggestions=did_you_mean(var, names))
+        return None if spec.kind == "control" else names[var]
+
+    def _solver(self) -> None:
+        body = check_mapping(self.doc, ("solver",), self.data.get("solver", {}) or {})
+        check_keys(self.doc, ("solver",), body, SOLVER_KEYS)
+        s = SolverSpec()
+        for key, unit in SOLVER_KEYS.items():
+            if key not in body:
+                continue
+            path = ("solver", key)
+            if unit is None:
+                if not isinstance(body[key], bool):
+                    raise self.err(f"{key} must be true or false", path)
+                setattr(s, key, body[key])
+                continue
+            value = to_si(body[key], unit, doc=self.doc, path=path)
+            if value <= 0:
+                raise self.err(f"{key} must be > 0", path)
+            setattr(s, key, int(value) if key in ("max_order", "newton_max_iter") else value)
+        if not 1 <= s.max_order <= 5:
+            raise self.err("max_order must be 1 to 5", ("solver", "max_order"))
+        if s.dt_min >= s.dt_max:
+            raise self.err("dt_min must be below dt_max", ("solver", "dt_min"))
+        self.net.solver = s
+
+    def _log(self) -> None:
+        body = check_mapping(self.doc, ("log",), self.data.get("log", {}) or {})
+        check_keys(self.doc, ("log",), body, ("variables",))
+        if "variables" in body:
+            items = _as_list(self.doc, body["variables"], ("log", "variables"))
+            for i, var in enumerate(items):
+                self.check_variable(str(var), ("log", "variables", i))
+            self.net.log_variables = [str(v) for v in items]
+
+    def _check_ports_used(self) -> None:
+        used = {n for e in self.net.elements for n in e.ports.values()}
+        for spec in self.net.nodes:
+            if spec.name not in used:
+                raise InputError(f"node {spec.name!r} is not connected to any element port", spec.location,
+                                 allowed="connect it (elements.<e>.ports) or remove it")
+
+
+def _as_list(doc, value, path) -> list:
+    if not isinstance(value, list):
+        raise doc.error("expected a list", tuple(path))
+    return value

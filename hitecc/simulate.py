@@ -1,0 +1,273 @@
+"""Python API: load a network, trim it, run a transient, read results by path.
+
+    sim = Simulation.from_file("networks/liquid_loop.yaml", overrides=["solver.t_end=5"])
+    result = sim.run(rrd="results/liquid_loop.rrd")
+    result["nodes.tank.p"]          # numpy array over result.times
+
+`Simulation` wires the pieces together (layout, system, checks, trim,
+integrator, monitors, recorder); it holds no physics and no numerics itself.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hitecc.assembly.checks import check_references, check_structure
+from hitecc.assembly.initial import initial_state
+from hitecc.assembly.layout import Layout
+from hitecc.assembly.system import System
+from hitecc.errors import SolverError
+from hitecc.integrate.driver import IntegratorOptions, integrate
+from hitecc.loader.network import load_network
+from hitecc.model.network import Network
+from hitecc.observers.monitors import Monitor
+from hitecc.record.summary import Timing
+from hitecc.solve.newton import NewtonOptions, NewtonStats
+from hitecc.solve.steady import trim as trim_system
+
+
+class Sampler:
+    """Gathers every recorded variable of one evaluation into one vector (vectorised)."""
+
+    def __init__(self, sim: Simulation, variables: list[str] | None):
+        layout = sim.layout
+        names, units = [], []
+        self.unknown_idx = []
+        for i, name in enumerate(layout.unknown_names):
+            names.append(name)
+            units.append(layout.unknown_units[i])
+            self.unknown_idx.append(i)
+        self.unknown_idx = np.array(self.unknown_idx, dtype=int)
+        self.output_slices = []  # (gid, output name, instance indices, positions)
+        by_key: dict[tuple[int, str], tuple[list, list]] = {}
+        for path, ref in layout.variables.items():
+            if ref.kind == "output":
+                inst, pos = by_key.setdefault((ref.gid, ref.name), ([], []))
+                inst.append(ref.instance)
+                pos.append(len(names))
+                names.append(path)
+                units.append(ref.unit)
+        self.output_slices = [(gid, oname, np.array(i), np.array(p)) for (gid, oname), (i, p) in by_key.items()]
+        self.schedule_pos = len(names)
+        for sname, spec in layout.network.schedules.items():
+            names.append(f"inputs.{sname}")
+            units.append("SI")
+        self.mode_pos = len(names)
+        for mname in layout.mode_names:
+            names.append(f"modes.{mname}")
+            units.append("index")
+        self.monitor_pos = len(names)
+        for m in sim.monitors:
+            names.append(f"monitors.{m.spec.name}")
+            units.append("exceeded")
+        self.names = names
+        self.units = dict(zip(names, units, strict=True))
+        self.select = None
+        if variables is not None:
+            wanted = set(variables)
+            self.select = np.array([k for k, n in enumerate(names) if n in wanted or not
+                                    (n.startswith("nodes.") or n.startswith("elements.") or
+                                     n.startswith("controls."))], dtype=int)
+        self.index = {n: k for k, n in enumerate(names)}
+
+    def sample(self, ctx, monitor_flags: np.ndarray) -> np.ndarray:
+        out = np.empty(len(self.names))
+        out[: len(self.unknown_idx)] = ctx.y[self.unknown_idx]
+        for gid, oname, inst, pos in self.output_slices:
+            values = ctx.outputs.get(gid, {}).get(oname)
+            out[pos] = values[inst] if values is not None else np.nan
+        n_s = len(ctx.schedule_values)
+        out[self.schedule_pos:self.schedule_pos + n_s] = ctx.schedule_values
+        n_m = len(ctx.mode_values)
+        out[self.mode_pos:self.mode_pos + n_m] = ctx.mode_values
+        out[self.monitor_pos:] = monitor_flags
+        return out
+
+    @property
+    def recorded_names(self) -> list[str]:
+        return self.names if self.select is None else [self.names[k] for k in self.select]
+
+
+@dataclass
+class Result:
+    """Outputs of one run: sampled values by variable path, verdicts, statistics."""
+
+    network: str
+    times: np.ndarray
+    data: np.ndarray  # (n_times, n_variables)
+    names: list[str]
+    units: dict[str, str]
+    monitors: list[dict]
+    solver: dict
+    timing: Timing
+    status: str = "ok"
+    error: str | None = None
+    events: list[tuple[float, str]] = field(default_factory=list)
+    final: dict[str, float] = field(default_factory=dict)
+
+    def __getitem__(self, path: str) -> np.ndarray:
+        try:
+            return self.data[:, self.names.index(path)]
+        except ValueError:
+            raise KeyError(f"no recorded variable {path!r}") from None
+
+    @property
+    def sim_time_s(self) -> float:
+        return float(self.times[-1] - self.times[0]) if len(self.times) else 0.0
+
+
+class Simulation:
+    def __init__(self, network: Network, load_s: float = 0.0):
+        start = time.perf_counter()
+        self.network = network
+        self.layout = Layout(network)
+        self.system = System(self.layout)
+        self.system.initial_y = initial_state(self.layout)
+        check_references(network, network.file)
+        check_structure(self.system, network.file)
+        self.monitors = [Monitor(m) for m in network.monitors]
+        self.monitor_values = [self.layout.variables[m.variable] for m in network.monitors]
+        self.load_s = load_s + (time.perf_counter() - start)
+        self.newton_stats = NewtonStats()
+
+    @classmethod
+    def from_file(cls, path: str | Path, overrides: list[str] | None = None) -> Simulation:
+        start = time.perf_counter()
+        network = load_network(path, overrides)
+        return cls(network, load_s=time.perf_counter() - start)
+
+    # -- steady -------------------------------------------------------------
+    def newton_options(self) -> NewtonOptions:
+        s = self.network.solver
+        return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter)
+
+    def trim(self, t: float = 0.0):
+        """Steady state from the initial guess; returns (y, yd)."""
+        return trim_system(self.system, t, self.system.initial_y, self.newton_options(), self.newton_stats)
+
+    # -- transient ------------------------------------------------------------
+    def _monitor_flags(self, ctx, t: float, sample: np.ndarray | None, sampler: Sampler) -> np.ndarray:
+        flags = np.zeros(len(self.monitors))
+        for k, monitor in enumerate(self.monitors):
+            value = sample[sampler.index[monitor.spec.variable]]
+            monitor.sample(t, float(value))
+            flags[k] = 1.0 if monitor.violation(float(value)) > 0 else 0.0
+        return flags
+
+    def run(self, *, steady: bool = False, t_end: float | None = None, rrd: str | Path | None = None,
+            progress: bool = False, output_interval: float | None = None) -> Result:
+        """Trim, then (unless `steady`) integrate to t_end; record if `rrd` is given."""
+        from hitecc.record.progress import Progress
+        from hitecc.record.recorder import Recorder
+
+        solver = self.network.solver
+        t_end = solver.t_end if t_end is None else t_end
+        transient = solver.transient and not steady and t_end > 0
+        timing = Timing(load_s=self.load_s)
+        sampler = Sampler(self, self.network.log_variables)
+        times: list[float] = []
+        rows: list[np.ndarray] = []
+        events: list[tuple[float, str]] = []
+        recorder = None
+        record_s = 0.0
+        status, error = "ok", None
+        istats = None
+        start = time.perf_counter()
+
+        def record(t, y, yd):
+            nonlocal record_s
+            ctx = self.system.evaluate(t, y, yd)
+            sample = sampler.sample(ctx, np.zeros(len(self.monitors)))
+            sample[sampler.monitor_pos:] = self._monitor_flags(ctx, t, sample, sampler)
+            times.append(t)
+            rows.append(sample)
+            if recorder is not None:
+                r0 = time.perf_counter()
+                recorder.append(t, sample if sampler.select is None else sample[sampler.select])
+                record_s += time.perf_counter() - r0
+
+        try:
+            if rrd is not None:
+                r0 = time.perf_counter()
+                names = sampler.recorded_names
+                recorder = Recorder(rrd, names, {n: sampler.units[n] for n in names},
+                                    recording_name=self.network.name,
+                                    properties={"network": self.network.file})
+                record_s += time.perf_counter() - r0
+            t0 = 0.0
+            y, yd = self.trim(t0)
+            timing.trim_s = time.perf_counter() - start
+            record(t0, y, yd)
+            if transient:
+                t_tr = time.perf_counter()
+                bar = Progress(t0, t_end, enabled=progress)
+                interval = output_interval or solver.output_interval or t_end / 500.0
+                n_out = int(np.floor((t_end - t0) / interval + 1e-9))
+                output_times = t0 + interval * np.arange(1, n_out + 1)
+                if len(output_times) == 0 or output_times[-1] < t_end - 1e-12:
+                    output_times = np.append(output_times, t_end)
+                breakpoints = sorted({b for s in self.layout.schedules for b in s.breakpoints() if t0 < b < t_end})
+
+                def on_output(t, yy, yyd):
+                    if t > t0:
+                        record(t, yy, yyd)
+                    bar.update(t)
+
+                def on_step(t, yy, yyd):
+                    bar.update(t)
+
+                def on_event(t, kind, fired):
+                    for k in fired:
+                        text = self.system.event_description(k)
+                        events.append((t, text))
+                        if recorder is not None:
+                            recorder.event(t, f"t = {t:.9g} s: {text}")
+
+                options = IntegratorOptions(rtol=solver.rtol, atol=solver.atol, dt_min=solver.dt_min,
+                                            dt_max=solver.dt_max, dt_initial=solver.dt_initial,
+                                            max_order=solver.max_order, event_tol=solver.event_tol)
+                try:
+                    istats = integrate(self.system, t0, y, yd, t_end, options, output_times=output_times,
+                                       breakpoints=breakpoints, on_output=on_output, on_step=on_step,
+                                       on_event=on_event)
+                finally:
+                    bar.close()
+                    timing.transient_s = time.perf_counter() - t_tr
+        except SolverError as exc:
+            status, error = "failed", exc.format()
+            if recorder is not None:
+                recorder.event(times[-1] if times else 0.0, error, "ERROR")
+        finally:
+            if recorder is not None:
+                r0 = time.perf_counter()
+                recorder.close()
+                record_s += time.perf_counter() - r0
+        timing.record_s = record_s
+        timing.total_s = timing.load_s + (time.perf_counter() - start)
+        data = np.array(rows) if rows else np.zeros((0, len(sampler.names)))
+        final = {n: float(data[-1, k]) for k, n in enumerate(sampler.names)} if len(rows) else {}
+        return Result(self.network.name, np.array(times), data, sampler.names, sampler.units,
+                      [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
+                      events, final)
+
+    def _solver_stats(self, istats) -> dict:
+        ns = self.newton_stats
+        stats = {
+            "steps": 0, "newton_iterations": ns.iterations, "jacobians": ns.jacobians,
+            "factorisations": ns.factorisations, "colours": self.system.fd_full.n_colours
+            + self.system.fd_diff.n_colours, "rejected_steps": 0, "events": 0,
+            "unknowns": self.system.n, "nonzeros": int(self.system.pattern.nnz),
+            "residual_evaluations": self.system.residual_evaluations,
+        }
+        if istats is not None:
+            stats["steps"] = istats.steps
+            stats["rejected_steps"] = istats.rejected_steps
+            stats["events"] = istats.events
+            stats["newton_iterations"] += istats.newton_iterations
+            stats["jacobians"] += istats.jacobians
+            stats["factorisations"] += istats.factorisations
+        return stats

@@ -1,0 +1,163 @@
+"""Damped Newton for F(z) = 0 on scaled variables, with a pseudo-transient fallback.
+
+Convergence needs both the scaled residual max|F_i|/rs_i and the scaled
+step max|dz_j|/zs_j below `tol`. Steps are clipped to the unknowns' bounds;
+a DomainError from the residual, or a rise in the residual norm, halves the
+step (backtracking line search). The Jacobian is reused while the residual
+falls fast and refreshed otherwise. If plain Newton fails, pseudo-transient
+continuation (J + D/dtau) dz = -F with switched-evolution-relaxation dtau
+growth is tried from the same start.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from hitecc.errors import DomainError, SolverError
+from hitecc.solve.linear import factorize
+
+
+@dataclass
+class NewtonStats:
+    iterations: int = 0
+    jacobians: int = 0
+    factorisations: int = 0
+    residual_evaluations: int = 0
+
+    def add(self, other: NewtonStats) -> None:
+        self.iterations += other.iterations
+        self.jacobians += other.jacobians
+        self.factorisations += other.factorisations
+        self.residual_evaluations += other.residual_evaluations
+
+
+@dataclass
+class NewtonOptions:
+    tol: float = 1e-9
+    max_iter: int = 50
+    reuse_ratio: float = 0.25  # reuse the factorisation while ||F|| falls by at least this factor
+    max_backtracks: int = 12
+    ptc_max_iter: int = 400
+
+
+def _safe_eval(fun, z, stats):
+    stats.residual_evaluations += 1
+    try:
+        r = fun(z)
+    except (DomainError, FloatingPointError, ZeroDivisionError, OverflowError, ValueError):
+        return None
+    if not np.all(np.isfinite(r)):
+        return None
+    return r
+
+
+def _clip(z, lower, upper, zs):
+    # Stay strictly inside open bounds so logs and square roots remain defined.
+    margin = 1e-12 * zs
+    return np.clip(z, lower + margin, upper - margin)
+
+
+def newton_solve(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndarray], sp.spmatrix],
+                 z0: np.ndarray, z_scale: np.ndarray, r_scale: np.ndarray, lower: np.ndarray,
+                 upper: np.ndarray, options: NewtonOptions | None = None,
+                 describe=None, what: str = "steady solve") -> tuple[np.ndarray, NewtonStats]:
+    """Solve fun(z) = 0; raise SolverError naming the worst residuals on failure."""
+    options = options or NewtonOptions()
+    stats = NewtonStats()
+    try:
+        return _newton(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
+    except SolverError as first:
+        try:
+            return _ptc(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
+        except SolverError:
+            z_last = first.y if first.y is not None else z0
+            r_last = _safe_eval(fun, z_last, stats)
+            worst = describe(r_last) if (describe and r_last is not None) else []
+            raise SolverError(f"{what} did not converge ({first.message}; pseudo-transient fallback "
+                              "failed too)", worst=worst, y=z_last) from None
+
+
+def _norm(r, r_scale):
+    return float(np.linalg.norm(r / r_scale) / np.sqrt(max(len(r), 1)))
+
+
+def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: NewtonStats):
+    z = _clip(np.array(z0, dtype=float), lower, upper, zs)
+    r = _safe_eval(fun, z, stats)
+    if r is None:
+        raise SolverError("residual undefined at the initial guess", y=z)
+    if np.max(np.abs(r / rs), initial=0.0) < opt.tol:
+        return z
+    lu = None
+    norm = _norm(r, rs)
+    for _ in range(opt.max_iter):
+        stats.iterations += 1
+        if lu is None:
+            stats.jacobians += 1
+            J = jac(z)
+            try:
+                stats.factorisations += 1
+                lu = factorize(J)
+            except (np.linalg.LinAlgError, DomainError) as exc:
+                raise SolverError(f"singular Jacobian ({exc})", y=z) from None
+        dz = -lu.solve(r)
+        if not np.all(np.isfinite(dz)):
+            raise SolverError("non-finite Newton step", y=z)
+        lam = 1.0
+        for _ in range(opt.max_backtracks):
+            z_new = _clip(z + lam * dz, lower, upper, zs)
+            r_new = _safe_eval(fun, z_new, stats)
+            if r_new is not None:
+                norm_new = _norm(r_new, rs)
+                if norm_new <= (1 - 1e-4 * lam) * norm or norm_new < opt.tol:
+                    break
+            lam *= 0.5
+        else:
+            if lu is not None and stats.jacobians and r_new is not None:
+                # A stale Jacobian may be the cause: retry once with a fresh one.
+                lu = None
+                continue
+            raise SolverError("line search failed", y=z)
+        step = np.max(np.abs(z_new - z) / zs, initial=0.0)
+        ratio = norm_new / norm if norm > 0 else 0.0
+        z, r, norm = z_new, r_new, norm_new
+        if np.max(np.abs(r / rs), initial=0.0) < opt.tol and step < max(opt.tol * 1e3, 1e-6):
+            return z
+        if ratio > opt.reuse_ratio or lam < 1.0:
+            lu = None
+    raise SolverError(f"no convergence in {opt.max_iter} iterations", y=z)
+
+
+def _ptc(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: NewtonStats):
+    z = _clip(np.array(z0, dtype=float), lower, upper, zs)
+    r = _safe_eval(fun, z, stats)
+    if r is None:
+        raise SolverError("residual undefined at the initial guess", y=z)
+    d = rs / zs
+    dtau = 1e-3
+    norm = _norm(r, rs)
+    for _ in range(opt.ptc_max_iter):
+        if np.max(np.abs(r / rs), initial=0.0) < opt.tol:
+            return z
+        stats.iterations += 1
+        stats.jacobians += 1
+        stats.factorisations += 1
+        J = sp.csc_matrix(jac(z)) + sp.diags(d / dtau)
+        try:
+            dz = -factorize(J).solve(r)
+        except (np.linalg.LinAlgError, DomainError):
+            dtau *= 0.1
+            continue
+        z_new = _clip(z + dz, lower, upper, zs)
+        r_new = _safe_eval(fun, z_new, stats)
+        if r_new is None:
+            dtau *= 0.1
+            continue
+        norm_new = _norm(r_new, rs)
+        dtau = min(dtau * max(norm / max(norm_new, 1e-300), 0.1), 1e12)
+        z, r, norm = z_new, r_new, norm_new
+    raise SolverError("pseudo-transient continuation did not converge", y=z)

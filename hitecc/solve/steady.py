@@ -1,0 +1,70 @@
+"""Trim (steady operating point) and consistent initialisation.
+
+Both solve F(t, y, yd) = 0 over a mixed unknown z: for each differential
+unknown either its value is held and its derivative is free, or its
+derivative is fixed and its value is free.
+- Trim: trimmable states have yd = 0 and free values; frozen inventories
+  (`trim: freeze`) keep their initial values and their drift yd is solved.
+- Consistent initialisation (start of a transient, after events): every
+  differential value is held; algebraic unknowns and all yd are solved.
+Event-switched modes are settled in trim by re-solving after applying any
+event whose function is already non-negative at the trimmed point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hitecc.errors import SolverError
+from hitecc.solve.newton import NewtonOptions, NewtonStats, newton_solve
+
+
+def _solve_mixed(system, t, y, yd, use_yd, options, stats, what):
+    # z_j is yd_j where use_yd, else y_j. Bounds and scales only constrain y entries.
+    z0 = np.where(use_yd, yd, y)
+    lower = np.where(use_yd, -np.inf, system.lower)
+    upper = np.where(use_yd, np.inf, system.upper)
+
+    def split(z):
+        return np.where(use_yd, y, z), np.where(use_yd, z, yd)
+
+    def fun(z):
+        yy, yyd = split(z)
+        return system.residual(t, yy, yyd)
+
+    def jac(z):
+        yy, yyd = split(z)
+        return system.mixed_jacobian(t, yy, yyd, use_yd)
+
+    z, st = newton_solve(fun, jac, z0, system.scale, system.residual_scale, lower, upper, options,
+                         describe=system.describe_worst, what=what)
+    stats.add(st)
+    return split(z)
+
+
+def solve_consistent(system, t: float, y: np.ndarray, yd: np.ndarray | None = None,
+                     options: NewtonOptions | None = None, stats: NewtonStats | None = None):
+    """Hold differential values; solve algebraic values and all derivatives."""
+    yd = np.zeros_like(y) if yd is None else yd.copy()
+    stats = stats if stats is not None else NewtonStats()
+    use_yd = system.differential.copy()
+    yd = np.where(system.differential, yd, 0.0)
+    return _solve_mixed(system, t, y.copy(), yd, use_yd, options or NewtonOptions(), stats,
+                        f"consistent initialisation at t = {t:g} s")
+
+
+def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
+         stats: NewtonStats | None = None, max_mode_passes: int = 10):
+    """Steady state with frozen inventories held; returns (y, yd)."""
+    options = options or NewtonOptions()
+    stats = stats if stats is not None else NewtonStats()
+    use_yd = system.differential & system.freeze
+    y = y0.copy()
+    for _ in range(max_mode_passes):
+        y, yd = _solve_mixed(system, t, y, np.zeros_like(y), use_yd, options, stats, "trim")
+        g = system.event_values(t, y, yd)
+        fired = [k for k in np.flatnonzero(g > 0.0) if system.layout.event_owner[k][0] >= 0]
+        if not fired:
+            return y, yd
+        y = system.apply_events(t, y, yd, fired)
+    raise SolverError("trim: event-switched modes did not settle (a limiter keeps toggling)", t=t)

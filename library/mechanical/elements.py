@@ -1,0 +1,124 @@
+"""Mechanical elements: a force-driven slider with end stops, and shaft nodes.
+
+The slider shows how hard stops work in an index-1 DAE: the stop is an event
+(the zero crossing x - x_max), its action resets the velocity to zero and
+switches the instance into a `stuck` mode whose equations hold it still, and
+a second event releases it when the driving force pulls away.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hitecc.model.component import Component
+from hitecc.model.declarations import Equation, Event, Input, Output, Param, Unknown
+from hitecc.model.registry import register
+
+FREE, AT_MAX, AT_MIN = 0, 1, 2
+
+
+@register("slider")
+class Slider(Component):
+    """A mass on a guide driven by a force input, with viscous damping and end stops.
+
+    No ports (its position is read by other elements through `{from: elements.<name>.x}`).
+    Unknowns: x [m], v [m/s] (differential).
+    Modes: free, at_max, at_min.
+      free:   dx/dt = v;  m dv/dt = F - c v
+      stuck:  dx/dt = 0;  dv/dt = 0   (x held at the stop, v reset to 0 by the event)
+    Events: hit_max (free: x - x_max rises through 0): x := x_max, v := 0, mode at_max;
+            hit_min (free: x_min - x): x := x_min, v := 0, mode at_min;
+            release (at_max: -F; at_min: F): mode free.
+    Trim: both states are frozen at their initial values by default.
+    Parameters: mass [kg] (> 0), damping c [N s/m], x_min, x_max [m].
+    Input: force F [N]. Output: force [N] (the applied force, for recording).
+    """
+
+    params = {
+        "mass": Param("kg", bounds=(0.0, None), strictly_positive=True, doc="moving mass"),
+        "damping": Param("N*s/m", 0.0, (0.0, None), "viscous damping coefficient"),
+        "x_min": Param("m", 0.0, doc="lower stop"),
+        "x_max": Param("m", 1.0, doc="upper stop"),
+    }
+    inputs = {"force": Input("N", doc="driving force")}
+    actuated = "force"
+    # A slider has no steady position without a spring: both states freeze in trim by default.
+    unknowns = {"x": Unknown("m", 1.0, differential=True, trim="freeze"),
+                "v": Unknown("m/s", 1.0, differential=True, trim="freeze")}
+    equations = {"kinematics": Equation("m/s", 1.0), "dynamics": Equation("N", 1.0)}
+    outputs = {"applied_force": Output("N", 1.0)}
+    modes = ("free", "at_max", "at_min")
+    events = {"hit_max": Event("reaches the upper stop"), "hit_min": Event("reaches the lower stop"),
+              "release": Event("force pulls away from the stop")}
+
+    @classmethod
+    def validate(cls, group) -> None:
+        bad = np.flatnonzero(group.params["x_max"] <= group.params["x_min"])
+        if len(bad):
+            raise group.error(int(bad[0]), "x_max must be above x_min", "x_max")
+
+    def evaluate(self, v) -> None:
+        free = v.mode == FREE
+        force = v["force"]
+        vel = v["v"]
+        v.residual("kinematics", np.where(free, v.der("x") - vel, v.der("x")))
+        v.residual("dynamics", np.where(free, v["mass"] * v.der("v") - force + v["damping"] * vel,
+                                        v["mass"] * v.der("v")))
+        v.output("applied_force", force)
+        x = v["x"]
+        v.event("hit_max", np.where(free, x - v["x_max"], -1.0))
+        v.event("hit_min", np.where(free, v["x_min"] - x, -1.0))
+        v.event("release", np.where(v.mode == AT_MAX, -force, np.where(v.mode == AT_MIN, force, -1.0)))
+
+    def event_action(self, name: str, index: int, state) -> None:
+        if name == "hit_max":
+            state.mode[index] = AT_MAX
+            state.set("x", index, state.param("x_max", index))
+            state.set("v", index, 0.0)
+        elif name == "hit_min":
+            state.mode[index] = AT_MIN
+            state.set("x", index, state.param("x_min", index))
+            state.set("v", index, 0.0)
+        elif name == "release":
+            state.mode[index] = FREE
+
+
+class _ShaftNode(Component):
+    kind = "node"
+    domain = "rotational"
+
+
+@register("rotational-junction")
+class ShaftJunction(_ShaftNode):
+    """Massless shaft node. Unknown: omega [rad/s]. Equation: sum(torque into elements) = 0."""
+
+    unknowns = {"omega": Unknown("rad/s", 100.0)}
+    equations = {"torque": Equation("N*m", 10.0)}
+
+    def evaluate(self, v) -> None:
+        v.residual("torque", v.inflow("torque"))
+
+
+@register("rotational-inertia")
+class ShaftInertia(_ShaftNode):
+    """Rotor inertia. Unknown: omega (differential). Equation: J domega/dt + sum(torque out) = 0."""
+
+    params = {"inertia": Param("kg*m^2", bounds=(0.0, None), strictly_positive=True, doc="polar inertia")}
+    unknowns = {"omega": Unknown("rad/s", 100.0, differential=True)}
+    equations = {"torque": Equation("N*m", 10.0)}
+
+    def evaluate(self, v) -> None:
+        v.residual("torque", v["inertia"] * v.der("omega") + v.inflow("torque"))
+
+
+@register("rotational-boundary")
+class ShaftSpeed(_ShaftNode):
+    """Prescribed shaft speed. Input omega_set (YAML `boundary: {omega: ...}`)."""
+
+    inputs = {"omega_set": Input("rad/s")}
+    boundary_keys = {"omega": "omega_set"}
+    unknowns = {"omega": Unknown("rad/s", 100.0)}
+    equations = {"omega_fixed": Equation("rad/s", 100.0)}
+
+    def evaluate(self, v) -> None:
+        v.residual("omega_fixed", v["omega"] - v["omega_set"])
