@@ -108,6 +108,7 @@ class Result:
     error: str | None = None
     events: list[tuple[float, str]] = field(default_factory=list)
     final: dict[str, float] = field(default_factory=dict)
+    step_sizes: list[float] = field(default_factory=list)  # accepted transient steps, in order
 
     def __getitem__(self, path: str) -> np.ndarray:
         try:
@@ -252,7 +253,7 @@ class Simulation:
         final = {n: float(data[-1, k]) for k, n in enumerate(sampler.names)} if len(rows) else {}
         return Result(self.network.name, np.array(times), data, sampler.names, sampler.units,
                       [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
-                      events, final)
+                      events, final, list(istats.step_sizes) if istats is not None else [])
 
     def _solver_stats(self, istats) -> dict:
         ns = self.newton_stats

@@ -43,8 +43,10 @@ def check_structure(system, file: str) -> None:
     if layout.n_unknowns != layout.n_equations:
         raise InputError(f"the network has {layout.n_unknowns} unknowns but {layout.n_equations} equations",
                          loc, allowed="as many equations as unknowns")
-    pattern = sp.csr_matrix(system.pattern)
-    rows, cols = _unmatched(pattern)
+    jy_pattern, jyd_pattern = _probed_patterns(system)
+    # the time-stepping matrix dF/dy + dF/dyd / h must be structurally nonsingular
+    pencil = jy_pattern + jyd_pattern
+    rows, cols = _unmatched(pencil)
     if len(rows) or len(cols):
         raise InputError(
             "structurally singular network: equations "
@@ -52,35 +54,61 @@ def check_structure(system, file: str) -> None:
             f"[{_names(layout.unknown_names[j] for j in cols)}]", loc,
             allowed="each unknown determined by one equation (check for a missing boundary, or two "
                     "elements fixing the same variable)")
-    _check_index(system, pattern, eq_names, loc)
+    _check_index(system, jy_pattern, jyd_pattern, eq_names, loc)
 
 
-def _check_index(system, pattern, eq_names, loc) -> None:
+def _check_index(system, pattern, jyd_pattern, eq_names, loc) -> None:
     """Structural index-1 test on [dF/dy_algebraic | dF/dyd_differential]."""
     diff = system.differential
-    jyd_pattern = _derivative_pattern(system)
     mixed = pattern.multiply(sp.csr_matrix((~diff).astype(float))) + jyd_pattern
     mixed = sp.csr_matrix(mixed)
     mixed.data[:] = 1
     rows, cols = _unmatched(mixed)
     if len(rows) or len(cols):
+        names = system.layout.unknown_names
+        jy = sp.csr_matrix(pattern)
+        states = sorted({names[j] for i in rows for j in jy.indices[jy.indptr[i]:jy.indptr[i + 1]] if diff[j]})
         raise InputError(
             "differentiation index above 1: the constraints "
-            f"[{_names(eq_names[i] for i in rows)}] fix differential states "
-            f"[{_names(system.layout.unknown_names[j] for j in cols)}] algebraically "
-            "(a rigid constraint between storages)", loc,
-            allowed="index-1 networks only: add compliance (a volume, a capacity) or use reduced coordinates")
+            f"[{_names(eq_names[i] for i in rows)}] tie the differential states [{_names(states)}] "
+            f"together algebraically, leaving [{_names(names[j] for j in cols)}] undetermined", loc,
+            allowed="index-1 networks only: add compliance (a volume, a capacity, a conductor) "
+                    "or use reduced coordinates")
 
 
-def _derivative_pattern(system) -> sp.csr_matrix:
-    """Structure of dF/dyd, probed numerically at the initial point (zeros dropped)."""
+def _probed_patterns(system) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """True structure of dF/dy and dF/dyd: the declared pattern is conservative (an
+    element may declare a coupling that is identically zero), so probe it numerically
+    at the initial point and at a perturbed one and keep the union of scaled nonzeros."""
     y0 = system.initial_y
-    jy, jyd = system.jacobians(0.0, y0, np.zeros_like(y0))
-    del jy
-    jyd = sp.csr_matrix(jyd)
-    jyd.data = (np.abs(jyd.data) > 0).astype(float)
-    jyd.eliminate_zeros()
-    return jyd
+    rng = np.random.default_rng(12345)
+    probes = [y0, y0 + 1e-3 * system.scale * rng.uniform(0.5, 1.0, len(y0))]
+    found = []
+    for y in probes:
+        try:
+            found.append(system.jacobians(0.0, y, np.zeros_like(y)))
+        except ArithmeticError:
+            continue
+    if not found:
+        return sp.csr_matrix(system.pattern, dtype=float), sp.csr_matrix(system.pattern.shape)
+    out = []
+    for k in range(2):
+        total = None
+        for jac in found:
+            j = sp.csr_matrix(jac[k])
+            scaled = sp.diags(1.0 / system.residual_scale) @ j @ sp.diags(system.scale)
+            mask = _mask(sp.csr_matrix(scaled))
+            total = mask if total is None else total + mask
+        total.data[:] = 1.0
+        out.append(total)
+    return out[0], out[1]
+
+
+def _mask(scaled: sp.csr_matrix) -> sp.csr_matrix:
+    m = scaled.copy()
+    m.data = (np.abs(m.data) > 1e-14).astype(float)
+    m.eliminate_zeros()
+    return m
 
 
 def check_references(network, file: str) -> None:

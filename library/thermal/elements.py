@@ -44,7 +44,10 @@ class ThermalCapacity(_ThermalNode):
 
 @register("thermal-boundary")
 class ThermalBoundary(_ThermalNode):
-    """Fixed-temperature node. Unknown: T. Equation: T = T_set. Input: T_set [K] (YAML `boundary: {T: ...}`)."""
+    """Fixed-temperature node. Unknown: T. Equation: T = T_set.
+
+    Input: T_set [K] (YAML `boundary: {T: ...}`).
+    """
 
     inputs = {"T_set": Input("K", doc="boundary temperature")}
     boundary_keys = {"T": "T_set"}
@@ -91,3 +94,24 @@ class HeatSource(Component):
         q = v["heat"]
         v.flow("a", Q_dot=-q)
         v.output("Q_dot", q)
+
+
+@register("ideal-thermal-link")
+class IdealThermalLink(Component):
+    """Perfect thermal contact: T_a = T_b with whatever heat flow that takes.
+
+    Ports: a, b (thermal). Unknown: Q_dot [W], a -> b. Equation: T_a - T_b = 0.
+    Joining two heat capacities with it is a rigid constraint between two states
+    (differentiation index 2) and is rejected by the structural check; use it
+    between a capacity and junctions, or use a finite `conductor`.
+    """
+
+    ports = {"a": Port("thermal"), "b": Port("thermal")}
+    unknowns = {"Q_dot": Unknown("W", 1e3)}
+    equations = {"contact": Equation("K", 1.0)}
+
+    def evaluate(self, v) -> None:
+        v.residual("contact", v.port("a").T - v.port("b").T)
+        q = v["Q_dot"]
+        v.flow("a", Q_dot=q)
+        v.flow("b", Q_dot=-q)
