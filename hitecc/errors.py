@@ -87,7 +87,8 @@ class WorstResidual:
     scale: float  # nominal scale of that equation
 
     def format(self) -> str:
-        return f"{self.owner}.{self.equation}: {self.value:.4g} (scale {self.scale:.3g}, scaled {self.value / self.scale:.3g})"
+        scaled = self.value / self.scale
+        return f"{self.owner}.{self.equation}: {self.value:.4g} (scale {self.scale:.3g}, scaled {scaled:.3g})"
 
 
 class SolverError(Exception):

@@ -53,7 +53,7 @@ class Sampler:
                 units.append(ref.unit)
         self.output_slices = [(gid, oname, np.array(i), np.array(p)) for (gid, oname), (i, p) in by_key.items()]
         self.schedule_pos = len(names)
-        for sname, spec in layout.network.schedules.items():
+        for sname in layout.network.schedules:
             names.append(f"inputs.{sname}")
             units.append("SI")
         self.mode_pos = len(names)

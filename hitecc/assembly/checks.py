@@ -36,6 +36,19 @@ def _unmatched(pattern: sp.csr_matrix):
     return rows, np.flatnonzero(~used)
 
 
+def _owner_location(layout, rows, cols, default: Location) -> Location:
+    """Source location of the component owning the first offending equation or unknown."""
+    where = {spec.path: spec.location for g in layout.groups for spec in g.specs}
+    for i in rows:
+        if layout.equation_owner[i] in where:
+            return where[layout.equation_owner[i]]
+    for j in cols:
+        owner = layout.unknown_names[j].rsplit(".", 1)[0]
+        if owner in where:
+            return where[owner]
+    return default
+
+
 def check_structure(system, file: str) -> None:
     layout = system.layout
     loc = Location(file)
@@ -48,6 +61,7 @@ def check_structure(system, file: str) -> None:
     pencil = jy_pattern + jyd_pattern
     rows, cols = _unmatched(pencil)
     if len(rows) or len(cols):
+        loc = _owner_location(layout, rows, cols, loc)
         raise InputError(
             "structurally singular network: equations "
             f"[{_names(eq_names[i] for i in rows)}] cannot determine unknowns "
@@ -68,6 +82,7 @@ def _check_index(system, pattern, jyd_pattern, eq_names, loc) -> None:
         names = system.layout.unknown_names
         jy = sp.csr_matrix(pattern)
         states = sorted({names[j] for i in rows for j in jy.indices[jy.indptr[i]:jy.indptr[i + 1]] if diff[j]})
+        loc = _owner_location(system.layout, rows, cols, loc)
         raise InputError(
             "differentiation index above 1: the constraints "
             f"[{_names(eq_names[i] for i in rows)}] tie the differential states [{_names(states)}] "

@@ -75,7 +75,7 @@ def _propagate_node_guesses(layout, y0: np.ndarray, given: set) -> None:
         for a in nodes:
             graph.add_edge(("e", e.name), ("n", a))
     for domain, names in layout.domain_node_names.items():
-        for var, idx in layout.across_idx[domain].items():
+        for idx in layout.across_idx[domain].values():
             known = [n for k, n in enumerate(names) if int(idx[k]) in given]
             if not known or len(known) == len(names):
                 continue

@@ -10,12 +10,12 @@ zero flow; every flow law is C1 through zero flow.
 from __future__ import annotations
 
 import numpy as np
+from hitecc.library.liquid.friction import churchill_f_re
 
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Output, Param, Port, Unknown
 from hitecc.model.registry import register
 from hitecc.model.smooth import signed_sqrt, upwind
-from hitecc.library.liquid.friction import churchill_f_re
 
 G0 = 9.80665  # standard gravity, m/s^2
 EPS_FLOW = 1e-9  # upwind smoothing flow, as a fraction of the nominal flow

@@ -7,11 +7,11 @@ properties (T, rho, cp, mu, k) for the elements on their ports.
 from __future__ import annotations
 
 import numpy as np
+from hitecc.library.liquid.fluids import FLUIDS, fluid
 
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Param, Unknown
 from hitecc.model.registry import register
-from hitecc.library.liquid.fluids import FLUIDS, fluid
 
 
 class _LiquidNode(Component):
