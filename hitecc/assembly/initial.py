@@ -45,6 +45,8 @@ def initial_state(layout) -> np.ndarray:
             if group.kind == "node":
                 var = next(v for v in layout.domains[group.domain].across if v.name == uname)
                 y0[idx] = var.guess
+            elif callable(decl.init):
+                y0[idx] = decl.init(group.params)
             elif isinstance(decl.init, str):
                 y0[idx] = group.params[decl.init]
             elif decl.init is not None:

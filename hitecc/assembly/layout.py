@@ -45,6 +45,8 @@ class Promotion:
 
 
 def _scale_values(group: Group, scale) -> np.ndarray:
+    if callable(scale):
+        return np.broadcast_to(np.asarray(scale(group.params), dtype=float), (group.n,)).copy()
     if isinstance(scale, str):
         return np.asarray(group.params[scale], dtype=float)
     return np.full(group.n, float(scale))

@@ -19,6 +19,18 @@ from hitecc.model.smooth import smooth_max, smooth_min
 FREE, HIGH, LOW = 0, 1, 2
 
 
+def _limit_scale(params) -> np.ndarray:
+    """Nominal size of a limited output: its largest finite limit (1 if unlimited)."""
+    lo, hi = np.abs(params["out_min"]), np.abs(params["out_max"])
+    big = np.maximum(np.where(np.isfinite(lo), lo, 0.0), np.where(np.isfinite(hi), hi, 0.0))
+    return np.where(big > 0, big, 1.0)
+
+
+def _limit_start(params) -> np.ndarray:
+    """Starting guess of a limited output: zero moved inside the limits."""
+    return np.clip(0.0, params["out_min"], params["out_max"])
+
+
 class Block(Component):
     kind = "control"
     signal = "y"  # the unknown an actuated element input reads
@@ -43,8 +55,9 @@ class PI(Block):
     inputs = {"measure": Input("1"), "setpoint": Input("1"), "kp": Input("1"), "ki": Input("1/s", 0.0)}
     params = {"out_min": Param("1", -np.inf), "out_max": Param("1", np.inf),
               "tt": Param("s", 0.0, (0.0, None), "anti-windup tracking time constant (0: kp/ki)")}
-    unknowns = {"I": Unknown("1", 1.0, differential=True), "u": Unknown("1", 1.0)}
-    equations = {"output": Equation("1", 1.0), "integrator": Equation("1/s", 1.0)}
+    unknowns = {"I": Unknown("1", _limit_scale, differential=True, init=_limit_start),
+                "u": Unknown("1", _limit_scale, init=_limit_start)}
+    equations = {"output": Equation("1", _limit_scale), "integrator": Equation("1/s", _limit_scale)}
     outputs = {"error": Output("1", 1.0)}
     modes = ("free", "high", "low")
     events = {"to_high": Event(), "to_low": Event(), "release": Event()}
