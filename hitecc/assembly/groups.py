@@ -59,6 +59,8 @@ class Group:
     inputs: dict[str, InputSlot] = field(default_factory=dict)
     mode: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     event_ids: dict[str, np.ndarray] = field(default_factory=dict)
+    promoted_outputs: set = field(default_factory=set)  # outputs other blocks read
+    cache: dict = field(default_factory=dict)  # per-group constants a kernel derives once
 
     @property
     def names(self) -> list[str]:

@@ -217,6 +217,7 @@ class Layout:
         self.equation_name.append(f"output:{ref.name}")
         self.residual_scale_list.append(np.array([scale]))
         self.promotions.append(Promotion(ref.gid, ref.name, ref.instance, unknown, row))
+        group.promoted_outputs.add(ref.name)
         self.variables[path] = VariableRef("unknown", index=unknown, unit=decl.unit)
         return unknown
 

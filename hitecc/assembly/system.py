@@ -74,9 +74,10 @@ class System:
                         self.freeze[idx[i]] = mode == "freeze"
 
     # -- evaluation ---------------------------------------------------------
-    def evaluate(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False) -> EvalContext:
+    def evaluate(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False,
+                 want_outputs: bool = True) -> EvalContext:
         self.residual_evaluations += 1
-        ctx = EvalContext(self.layout, t, y, yd, want_events)
+        ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
         for g in self.node_groups:
             g.component.properties(View(ctx, g))
         for g in self.other_groups:
@@ -88,7 +89,7 @@ class System:
         return ctx
 
     def residual(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        return self.evaluate(t, y, yd).r
+        return self.evaluate(t, y, yd, want_outputs=False).r
 
     def jacobians(self, t: float, y: np.ndarray, yd: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix]:
         """(dF/dy, dF/dyd) by coloured finite differences."""
@@ -113,7 +114,7 @@ class System:
         layout = self.layout
         if layout.n_events == 0:
             return np.zeros(0)
-        g = self.evaluate(t, y, yd, want_events=True).events
+        g = self.evaluate(t, y, yd, want_events=True, want_outputs=False).events
         for k, (m, spec, switch) in enumerate(layout.mode_switches):
             current = spec.values[int(layout.mode_state[m])]
             applicable = current != switch.to and (not switch.from_values or current in switch.from_values)

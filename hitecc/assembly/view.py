@@ -14,7 +14,8 @@ import numpy as np
 class EvalContext:
     """State of one residual evaluation (shared by all groups)."""
 
-    def __init__(self, layout, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False):
+    def __init__(self, layout, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False,
+                 want_outputs: bool = True):
         self.layout = layout
         self.t = float(t)
         self.y = y
@@ -27,6 +28,8 @@ class EvalContext:
         self.schedule_values = layout.evaluate_schedules(self.t)
         self.mode_values = layout.global_mode_values()
         self.events = np.full(layout.n_events, -1.0) if want_events else None
+        # Inside Newton only promoted outputs are needed; the rest are for recording.
+        self.want_outputs = want_outputs
 
 
 class PortView:
@@ -106,7 +109,6 @@ class View:
             arr = np.full(self.ctx.layout.domain_sizes[g.domain], np.nan)
             props[name] = arr
         arr[g.domain_nodes] = values
-        self.output(name, values)
 
     def prop(self, name: str) -> np.ndarray:
         return self.ctx.props[self.group.domain][name][self.group.domain_nodes]
@@ -121,12 +123,19 @@ class View:
         inflow = self.ctx.inflow[g.port_domain[port]]
         size = len(next(iter(inflow.values())))
         for name, values in through.items():
-            values = np.broadcast_to(np.asarray(values, dtype=float), (self.n,))
+            values = np.asarray(values, dtype=float)
+            if values.ndim == 0:
+                values = np.full(self.n, float(values))
             inflow[name] += np.bincount(nodes, weights=values, minlength=size)
 
     def output(self, name: str, values) -> None:
-        out = self.ctx.outputs.setdefault(self.group.gid, {})
-        out[name] = np.broadcast_to(np.asarray(values, dtype=float), (self.n,))
+        g = self.group
+        if not (self.ctx.want_outputs or name in g.promoted_outputs):
+            return
+        values = np.asarray(values, dtype=float)
+        if values.ndim == 0:
+            values = np.full(self.n, float(values))
+        self.ctx.outputs.setdefault(g.gid, {})[name] = values
 
     def event(self, name: str, values) -> None:
         if self.ctx.events is not None:

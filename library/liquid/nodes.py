@@ -19,18 +19,28 @@ class _LiquidNode(Component):
     domain = "liquid"
     params = {"fluid": Param(choices=tuple(FLUIDS), default="water", doc="fluid name")}
 
+    @staticmethod
+    def fluid_groups(group) -> list[tuple[object, np.ndarray]]:
+        """(fluid model, instance indices) per fluid used by the group, computed once."""
+        groups = group.cache.get("fluids")
+        if groups is None:
+            names = group.params["fluid"]
+            groups = [(fluid(name), np.flatnonzero(names == name)) for name in np.unique(names)]
+            group.cache["fluids"] = groups
+        return groups
+
     def properties(self, v) -> None:
-        names = v.group.params["fluid"]
         p, h = v["p"], v["h"]
-        for name in np.unique(names):
-            sel = names == name
-            props = fluid(name).properties(p[sel], h[sel])
-            for key, values in props.items():
-                full = v.ctx.props["liquid"].get(key)
-                if full is None:
-                    full = np.full(v.ctx.layout.domain_sizes["liquid"], np.nan)
-                    v.ctx.props["liquid"][key] = full
-                full[v.group.domain_nodes[sel]] = values
+        groups = self.fluid_groups(v.group)
+        if len(groups) == 1:
+            for key, values in groups[0][0].properties(p, h).items():
+                v.set_prop(key, values)
+        else:
+            size = v.ctx.layout.domain_sizes["liquid"]
+            for model, sel in groups:
+                for key, values in model.properties(p[sel], h[sel]).items():
+                    full = v.ctx.props["liquid"].setdefault(key, np.full(size, np.nan))
+                    full[v.group.domain_nodes[sel]] = values
         v.output("T", v.prop("T"))
         v.output("rho", v.prop("rho"))
 
@@ -109,11 +119,9 @@ class LiquidBoundary(_LiquidNode):
     outputs = _liquid_outputs()
 
     def evaluate(self, v) -> None:
-        names = v.group.params["fluid"]
         h_set = np.empty(v.n)
-        T_set = v["T_set"]
-        for name in np.unique(names):
-            sel = names == name
-            h_set[sel] = fluid(name).h_from_T(v["p_set"][sel], T_set[sel])
+        T_set, p_set = v["T_set"], v["p_set"]
+        for model, sel in self.fluid_groups(v.group):
+            h_set[sel] = model.h_from_T(p_set[sel], T_set[sel])
         v.residual("p_fixed", v["p"] - v["p_set"])
         v.residual("h_fixed", v["h"] - h_set)
