@@ -161,6 +161,10 @@ class Layout:
             raw = [s.params.get(pname, decl.default) for s in specs]
             if decl.choices is not None:
                 group.params[pname] = np.array(raw, dtype=object)
+            elif decl.vector:
+                group.params[pname] = np.empty(len(raw), dtype=object)
+                for i, values in enumerate(raw):
+                    group.params[pname][i] = np.asarray(values, dtype=float)
             else:
                 group.params[pname] = np.array(raw, dtype=float)
         self._alloc_unknowns(group)

@@ -399,6 +399,18 @@ class NetworkBuilder:
         if decl.choices is not None:
             spec.params[name] = check_choice(doc, path, value, decl.choices, name)
             return
+        if decl.vector:
+            items = _as_list(doc, value, path)
+            if not items:
+                raise self.err(f"{name} must not be empty", path)
+            if signal and decl.unit == "1":
+                numbers = [to_si_base(x, doc=doc, path=path + (i,)) for i, x in enumerate(items)]
+            else:
+                numbers = list(to_si_list(items, None, decl.unit, doc=doc, path=path))
+            for i, number in enumerate(numbers):
+                self._bounds(number, decl.bounds, decl.strictly_positive, decl.unit, f"{name}[{i}]", path + (i,))
+            spec.params[name] = numbers
+            return
         if signal and decl.unit == "1":
             number = to_si_base(value, doc=doc, path=path)
         else:

@@ -35,6 +35,7 @@ class Param:
     doc: str = ""
     choices: tuple[str, ...] | None = None
     strictly_positive: bool = False
+    vector: bool = False  # a list of numbers (a table axis or its values)
 
 
 @dataclass(frozen=True)

@@ -169,3 +169,139 @@ class RateLimiter(Block):
     def evaluate(self, v) -> None:
         r = v["rate"]
         v.residual("rate", v.der("y") - r * np.tanh((v["u"] - v["y"]) / (v["tau"] * r)))
+
+
+def _padded_axis(rows: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Stack per-instance axes of different lengths; pad each by continuing its last spacing."""
+    width = max(len(r) for r in rows)
+    out = np.empty((len(rows), width))
+    lengths = np.array([len(r) for r in rows])
+    for i, r in enumerate(rows):
+        out[i, :len(r)] = r
+        step = (r[-1] - r[-2]) if len(r) > 1 else 1.0
+        out[i, len(r):] = r[-1] + step * np.arange(1, width - len(r) + 1)
+    return out, lengths
+
+
+def _interval(axis: np.ndarray, lengths: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Index k of the interval [axis[k], axis[k+1]] holding q (clamped to the table)."""
+    k = (axis <= q[:, None]).sum(axis=1) - 1
+    return np.clip(k, 0, np.maximum(lengths - 2, 0))
+
+
+@register("table-1d")
+class Table1D(Block):
+    """One-dimensional lookup table y = f(u) (a schedule: set point vs Mach, gain vs speed).
+
+    Input: u. Unknown: y (algebraic). Parameters: x (breakpoints, strictly increasing),
+    values (same length), interpolation "pchip" (monotone cubic Hermite, C1: the default,
+    so Newton sees a smooth law) or "linear"; clamped to the end values outside x.
+    Equation: y - f(u) = 0.
+    """
+
+    inputs = {"u": Input("1")}
+    params = {"x": Param("1", vector=True, doc="breakpoints (strictly increasing)"),
+              "values": Param("1", vector=True, doc="table values at the breakpoints"),
+              "interpolation": Param(choices=("pchip", "linear"), default="pchip")}
+    unknowns = {"y": Unknown("1", 1.0)}
+    equations = {"table": Equation("1", 1.0)}
+
+    @classmethod
+    def validate(cls, group) -> None:
+        for i in range(group.n):
+            x, values = group.params["x"][i], group.params["values"][i]
+            if len(x) != len(values) or len(x) < 2:
+                raise group.error(i, f"x has {len(x)} entries and values {len(values)}", "values",
+                                  allowed="equally long lists of at least 2 entries")
+            if np.any(np.diff(x) <= 0):
+                raise group.error(i, "x must increase strictly", "x")
+
+    def _tables(self, group):
+        tables = group.cache.get("table")
+        if tables is None:
+            from scipy.interpolate import PchipInterpolator
+
+            xs, lengths = _padded_axis(list(group.params["x"]))
+            ys = np.empty_like(xs)
+            slopes = np.zeros_like(xs)
+            for i, (x, values) in enumerate(zip(group.params["x"], group.params["values"], strict=True)):
+                ys[i, :len(x)] = values
+                ys[i, len(x):] = values[-1]
+                if group.params["interpolation"][i] == "pchip" and len(x) > 2:
+                    slopes[i, :len(x)] = PchipInterpolator(x, values).derivative()(x)
+                elif len(x) >= 2:
+                    d = np.diff(values) / np.diff(x)
+                    slopes[i, :len(x)] = np.append(d, d[-1])
+            linear = group.params["interpolation"] == "linear"
+            tables = group.cache["table"] = (xs, ys, slopes, lengths, linear)
+        return tables
+
+    def evaluate(self, v) -> None:
+        xs, ys, slopes, lengths, linear = self._tables(v.group)
+        rows = np.arange(v.n)
+        lo_x, hi_x = xs[rows, 0], xs[rows, lengths - 1]
+        u = np.clip(v["u"], lo_x, hi_x)
+        k = _interval(xs, lengths, u)
+        x0, x1 = xs[rows, k], xs[rows, k + 1]
+        y0, y1 = ys[rows, k], ys[rows, k + 1]
+        h = x1 - x0
+        s = (u - x0) / h
+        lin = y0 + (y1 - y0) * s
+        d0, d1 = slopes[rows, k] * h, slopes[rows, k + 1] * h
+        # cubic Hermite basis
+        herm = (y0 * (2 * s**3 - 3 * s**2 + 1) + d0 * (s**3 - 2 * s**2 + s)
+                + y1 * (-2 * s**3 + 3 * s**2) + d1 * (s**3 - s**2))
+        v.residual("table", v["y"] - np.where(linear, lin, herm))
+
+
+@register("table-2d")
+class Table2D(Block):
+    """Two-dimensional lookup table y = f(u1, u2), bilinear on a rectangular grid.
+
+    Inputs: u1 (rows), u2 (columns). Unknown: y. Parameters: x1 (n1 increasing
+    breakpoints), x2 (n2 increasing breakpoints), values (n1*n2 entries, row-major:
+    values[i*n2 + j] = f(x1[i], x2[j])). Clamped outside the grid.
+    Equation: y - f(u1, u2) = 0. (Bilinear is continuous but not C1 across grid
+    lines; keep schedules smooth or use a fine grid.)
+    """
+
+    inputs = {"u1": Input("1"), "u2": Input("1")}
+    params = {"x1": Param("1", vector=True), "x2": Param("1", vector=True),
+              "values": Param("1", vector=True, doc="row-major grid values")}
+    unknowns = {"y": Unknown("1", 1.0)}
+    equations = {"table": Equation("1", 1.0)}
+
+    @classmethod
+    def validate(cls, group) -> None:
+        for i in range(group.n):
+            x1, x2, values = (group.params[k][i] for k in ("x1", "x2", "values"))
+            if len(values) != len(x1) * len(x2) or len(x1) < 2 or len(x2) < 2:
+                raise group.error(i, f"values needs len(x1)*len(x2) = {len(x1) * len(x2)} entries, "
+                                     f"got {len(values)}", "values")
+            for name, x in (("x1", x1), ("x2", x2)):
+                if np.any(np.diff(x) <= 0):
+                    raise group.error(i, f"{name} must increase strictly", name)
+
+    def _grid(self, group):
+        grid = group.cache.get("grid")
+        if grid is None:
+            a1, n1 = _padded_axis(list(group.params["x1"]))
+            a2, n2 = _padded_axis(list(group.params["x2"]))
+            z = np.zeros((group.n, a1.shape[1], a2.shape[1]))
+            for i in range(group.n):
+                z[i, :n1[i], :n2[i]] = np.asarray(group.params["values"][i]).reshape(n1[i], n2[i])
+            grid = group.cache["grid"] = (a1, n1, a2, n2, z)
+        return grid
+
+    def evaluate(self, v) -> None:
+        a1, n1, a2, n2, z = self._grid(v.group)
+        rows = np.arange(v.n)
+        u1 = np.clip(v["u1"], a1[rows, 0], a1[rows, n1 - 1])
+        u2 = np.clip(v["u2"], a2[rows, 0], a2[rows, n2 - 1])
+        i = _interval(a1, n1, u1)
+        j = _interval(a2, n2, u2)
+        s = (u1 - a1[rows, i]) / (a1[rows, i + 1] - a1[rows, i])
+        r = (u2 - a2[rows, j]) / (a2[rows, j + 1] - a2[rows, j])
+        f = ((1 - s) * (1 - r) * z[rows, i, j] + s * (1 - r) * z[rows, i + 1, j]
+             + (1 - s) * r * z[rows, i, j + 1] + s * r * z[rows, i + 1, j + 1])
+        v.residual("table", v["y"] - f)
