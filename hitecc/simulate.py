@@ -211,7 +211,9 @@ class Simulation:
                 output_times = t0 + interval * np.arange(1, n_out + 1)
                 if len(output_times) == 0 or output_times[-1] < t_end - 1e-12:
                     output_times = np.append(output_times, t_end)
-                breakpoints = sorted({b for s in self.layout.schedules for b in s.breakpoints() if t0 < b < t_end})
+                breakpoints = {b for s in self.layout.schedules for b in s.breakpoints() if t0 < b < t_end}
+                breakpoints = sorted(breakpoints | set(self.system.sample_breakpoints(t0, t_end)))
+                self.system.start_hold(y)
 
                 def on_output(t, yy, yyd):
                     if t > t0:
@@ -236,6 +238,7 @@ class Simulation:
                                        breakpoints=breakpoints, on_output=on_output, on_step=on_step,
                                        on_event=on_event)
                 finally:
+                    self.system.hold = False
                     bar.close()
                     timing.transient_s = time.perf_counter() - t_tr
         except SolverError as exc:

@@ -60,6 +60,7 @@ class Group:
     mode: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     event_ids: dict[str, np.ndarray] = field(default_factory=dict)
     promoted_outputs: set = field(default_factory=set)  # outputs other blocks read
+    sample_rate: float | None = None  # sampled control blocks: held between samples
     cache: dict = field(default_factory=dict)  # per-group constants a kernel derives once
 
     @property

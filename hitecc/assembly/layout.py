@@ -97,11 +97,12 @@ class Layout:
     def _build(self) -> None:
         net = self.network
         self._index_nodes(net.nodes)
-        by_type: dict[tuple[str, str], list[ComponentSpec]] = defaultdict(list)
+        by_type: dict[tuple[str, str, float | None], list[ComponentSpec]] = defaultdict(list)
         for spec in net.components():
-            by_type[(spec.kind, spec.type_name)].append(spec)
-        for (kind, type_name), specs in by_type.items():
+            by_type[(spec.kind, spec.type_name, spec.sample_rate)].append(spec)
+        for (kind, type_name, rate), specs in by_type.items():
             self._add_group(kind, type_name, specs)
+            self.groups[-1].sample_rate = rate
         self._index_node_rows()
         for group in self.groups:
             self._bind_ports(group)

@@ -15,6 +15,7 @@ import scipy.sparse as sp
 from hitecc.assembly.fdjac import ColouredFD
 from hitecc.assembly.layout import Layout
 from hitecc.assembly.pattern import build_pattern
+from hitecc.assembly.sampled import group_unknowns, is_due, sample_times, sample_update
 from hitecc.assembly.view import EvalContext, View
 from hitecc.errors import WorstResidual
 
@@ -56,6 +57,10 @@ class System:
         self.jacobian_evaluations = 0
         self.node_groups = [g for g in layout.groups if g.kind == "node"]
         self.other_groups = [g for g in layout.groups if g.kind != "node"]
+        self.sampled_groups = [g for g in layout.groups if g.sample_rate]
+        self._sampled_rows = [group_unknowns(g) for g in self.sampled_groups]
+        self.hold = False  # True in the transient: sampled blocks held between samples
+        self.held = np.zeros(self.n)
 
     def _set_unknown_attributes(self) -> None:
         for group in self.layout.groups:
@@ -84,9 +89,37 @@ class System:
             g.component.evaluate(View(ctx, g))
         for g in self.node_groups:
             g.component.evaluate(View(ctx, g))
+        if self.hold:
+            self._hold_sampled(ctx)
         for p in self.layout.promotions:
             ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
         return ctx
+
+    def _hold_sampled(self, ctx: EvalContext) -> None:
+        for g, (idx, rows) in zip(self.sampled_groups, self._sampled_rows, strict=True):
+            diff = self.differential[idx]
+            ctx.r[rows] = np.where(diff, ctx.yd[idx] * self.scale[idx], ctx.y[idx] - self.held[idx])
+            if ctx.events is not None:
+                for ids in g.event_ids.values():
+                    ctx.events[ids] = -1.0
+
+    def start_hold(self, y: np.ndarray) -> None:
+        """Enter the transient: sampled blocks hold their trimmed values until their first sample."""
+        self.held = y.copy()
+        self.hold = bool(self.sampled_groups)
+
+    def sample_breakpoints(self, t0: float, t_end: float) -> list[float]:
+        return sorted({t for g in self.sampled_groups for t in sample_times(g.sample_rate, t0, t_end)})
+
+    def at_breakpoint(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
+        """Advance every sampled block due at t by one sample; returns the updated y."""
+        for g, (idx, _rows) in zip(self.sampled_groups, self._sampled_rows, strict=True):
+            if is_due(t, g.sample_rate):
+                self.hold = False
+                y = sample_update(self, g, t, y, 1.0 / g.sample_rate)
+                self.hold = True
+                self.held[idx] = y[idx]
+        return y
 
     def residual(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         return self.evaluate(t, y, yd, want_outputs=False).r

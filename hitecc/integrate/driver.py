@@ -215,7 +215,11 @@ class _Run:
     def _restart_at_breakpoint(self, t: float) -> None:
         st = self.stepper
         g_before = self.g
-        y, yd = self.problem.consistent_init(t, st.y.copy())
+        y = st.y.copy()
+        hook = getattr(self.problem, "at_breakpoint", None)
+        if hook is not None:  # sampled (discrete-rate) observers update here
+            y = hook(t, y, st.yd.copy())
+        y, yd = self.problem.consistent_init(t, y)
         st.restart(t, y, yd, self._restart_h(t, y, yd))
         self.g = self._event_values(t, st.y, st.yd)
         self.target, self.pending = None, {}

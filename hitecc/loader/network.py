@@ -34,7 +34,7 @@ TOP_KEYS = ("format-version", "name", "description", "nodes", "elements", "contr
             "monitors", "solver", "log")
 NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "description")
 ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
-CONTROL_KEYS = ("type", "actuates", "init", "description")
+CONTROL_KEYS = ("type", "actuates", "init", "sampled", "description")
 STORAGE_MODEL = {"liquid": "liquid-volume", "gas": "gas-volume", "thermal": "thermal-capacity",
                  "rotational": "rotational-inertia"}
 SOLVER_KEYS = {"rtol": "1", "atol": "1", "dt_min": "s", "dt_max": "s", "dt_initial": "s", "t_end": "s",
@@ -356,6 +356,12 @@ class NetworkBuilder:
         spec = ComponentSpec(name, "control", cls.type_name, location=self.doc.loc(path, key=True))
         self._values(spec, cls, body, path, signal=True)
         self._init_and_trim(spec, cls, body, path, allowed_init=list(cls.unknowns))
+        if "sampled" in body:
+            sampled = check_mapping(self.doc, path + ("sampled",), body["sampled"])
+            check_keys(self.doc, path + ("sampled",), sampled, ("rate",), required=("rate",))
+            rate = to_si(sampled["rate"], "1/s", doc=self.doc, path=path + ("sampled", "rate"))
+            self._bounds(rate, (0.0, None), True, "Hz", "rate", path + ("sampled", "rate"))
+            spec.sample_rate = rate
         self.control_specs[name] = spec
         self.net.controls.append(spec)
         if "actuates" in body:

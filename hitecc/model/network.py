@@ -42,6 +42,7 @@ class ComponentSpec:
     domain: str | None = None
     location: Location = field(default_factory=Location)
     param_locations: dict[str, Location] = field(default_factory=dict)
+    sample_rate: float | None = None  # control blocks run as sampled observers (Hz)
 
     @property
     def path(self) -> str:

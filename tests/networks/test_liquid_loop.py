@@ -96,7 +96,7 @@ def test_tank_heats_at_the_shaft_power(transient, liquid_loop):
 
     Rigid tank, constant mass: rho V dh/dt - V dp/dt = P_shaft and drho = 0, i.e.
     dp/dt = beta alpha / cp dh/dt. Integrated with the trapezoidal rule over the
-    recorded shaft power (smooth, so the quadrature error is far below 1e-3).
+    recorded shaft power (smooth, so the quadrature error is far below 1e-4).
     """
     r = transient
     w = liquid_loop
@@ -115,5 +115,5 @@ def test_tank_heats_at_the_shaft_power(transient, liquid_loop):
     h_expected = r["nodes.tank.h"][0] + np.concatenate(
         [[0.0], np.cumsum(0.5 * (dh_dt[1:] + dh_dt[:-1]) * np.diff(r.times))])
     rise = h_expected - r["nodes.tank.h"][0]
-    np.testing.assert_allclose(r["nodes.tank.h"] - r["nodes.tank.h"][0], rise, rtol=1e-3, atol=1e-3 * rise[-1])
-    np.testing.assert_allclose(r["nodes.tank.p"] - 2e5, k_ph * rise, rtol=1e-3, atol=1e-3 * k_ph * rise[-1])
+    np.testing.assert_allclose(r["nodes.tank.h"] - r["nodes.tank.h"][0], rise, rtol=1e-4, atol=1e-4 * rise[-1])
+    np.testing.assert_allclose(r["nodes.tank.p"] - 2e5, k_ph * rise, rtol=1e-4, atol=1e-4 * k_ph * rise[-1])

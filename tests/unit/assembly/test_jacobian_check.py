@@ -161,6 +161,15 @@ s: {type: sum, u1: {from: nodes.mass.T}, u2: {from: controls.k.y}, u3: inputs.re
 """),
     "min-select": controls_net("lo: {type: min-select, a: {from: nodes.mass.T}, b: inputs.ref, width: 0.5}"),
     "max-select": controls_net("hi: {type: max-select, a: {from: nodes.mass.T}, b: 309, width: 2}"),
+    "table-1d": controls_net("""
+tp: {type: table-1d, u: {from: nodes.mass.T}, x: [290, 300, 320, 340], values: [0, 1, 5, 6]}
+tl: {type: table-1d, u: {from: elements.loss.Q_dot}, x: [0, 1000], values: [2, -3], interpolation: linear}
+tq: {type: table-1d, u: {from: nodes.mass.T}, x: [280, 305, 315, 330, 360], values: [1, 2, 4, 3, 0]}
+"""),
+    "table-2d": controls_net("""
+t2: {type: table-2d, u1: {from: nodes.mass.T}, u2: inputs.ref, x1: [300, 320], x2: [300, 305, 320],
+     values: [1, 2, 4, 3, 5, 9]}
+"""),
     "rate-limiter": controls_net("r: {type: rate-limiter, u: {from: nodes.mass.T}, rate: 20, tau: 0.5 s, "
                                  "init: {y: 305}}"),
 }
