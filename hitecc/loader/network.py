@@ -30,8 +30,10 @@ from hitecc.model.network import (
 from hitecc.units import to_si, to_si_base, to_si_list
 
 FORMAT_VERSION = 1
-TOP_KEYS = ("format-version", "name", "description", "nodes", "elements", "controls", "inputs", "modes",
-            "monitors", "solver", "log")
+TOP_KEYS = ("format-version", "name", "description", "parameters", "include", "nodes", "elements", "controls",
+            "inputs", "modes", "monitors", "solver", "log")
+SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "include", "nodes", "elements",
+            "controls", "inputs", "modes", "monitors")
 NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "description")
 ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
 CONTROL_KEYS = ("type", "actuates", "init", "sampled", "description")
@@ -86,15 +88,62 @@ def _parse_scalar(text: str):
     return value
 
 
+class AbsoluteRef(str):
+    """A reference already qualified in the including network's scope (a parameter value)."""
+
+
 class NetworkBuilder:
-    def __init__(self, doc: Doc):
+    """Builds one file's part of a Network. An included file gets its own builder
+    sharing the parent's tables, with a name prefix and a map from its `external`
+    nodes to the parent's nodes, so every error points into the right file."""
+
+    def __init__(self, doc: Doc, parent: NetworkBuilder | None = None, prefix: str = "",
+                 external: dict[str, str] | None = None, stack: tuple[str, ...] = ()):
         self.doc = doc
         self.data = doc.data
-        self.net = Network(name=Path(doc.file).stem, file=str(doc.file))
-        self.node_specs: dict[str, ComponentSpec] = {}
-        self.element_specs: dict[str, ComponentSpec] = {}
-        self.control_specs: dict[str, ComponentSpec] = {}
-        self.pending_monitors: list = []
+        self.prefix = prefix
+        self.external = external or {}
+        self.stack = stack + (str(Path(doc.file).resolve()),)
+        if parent is None:
+            self.net = Network(name=Path(doc.file).stem, file=str(doc.file))
+            self.node_specs: dict[str, ComponentSpec] = {}
+            self.element_specs: dict[str, ComponentSpec] = {}
+            self.control_specs: dict[str, ComponentSpec] = {}
+            self.pending_monitors: list = []
+        else:
+            self.net = parent.net
+            self.node_specs, self.element_specs = parent.node_specs, parent.element_specs
+            self.control_specs, self.pending_monitors = parent.control_specs, parent.pending_monitors
+
+    def q(self, name: str) -> str:
+        """Qualified (network-wide) name of a name local to this file."""
+        return self.prefix + name
+
+    def q_node(self, name: str) -> str:
+        return self.external.get(name, self.prefix + name)
+
+    def absolute(self, value):
+        """A parameter value given by this network to an included one, with its references
+        resolved here (so `inputs.cmd` means this network's input, not the child's)."""
+        if isinstance(value, str):
+            for section in ("inputs.", "modes."):
+                if value.startswith(section) and not isinstance(value, AbsoluteRef):
+                    return AbsoluteRef(section + self.q(value[len(section):]))
+            return value
+        if isinstance(value, dict) and set(value) == {"from"}:
+            return {"from": AbsoluteRef(self.q_path(str(value["from"])))}
+        return value
+
+    def q_path(self, path: str) -> str:
+        """Qualify the component part of a variable path: nodes.mid.T -> nodes.<prefix>mid.T."""
+        if isinstance(path, AbsoluteRef):
+            return str(path)
+        parts = path.split(".")
+        if len(parts) < 3 or parts[0] not in ("nodes", "elements", "controls"):
+            return path
+        name = ".".join(parts[1:-1])
+        name = self.q_node(name) if parts[0] == "nodes" else self.q(name)
+        return f"{parts[0]}.{name}.{parts[-1]}"
 
     def err(self, message, path, key=False, allowed=None, suggestions=None) -> InputError:
         return self.doc.error(message, tuple(path), key=key, allowed=allowed, suggestions=suggestions)
@@ -108,16 +157,61 @@ class NetworkBuilder:
                            allowed=str(FORMAT_VERSION))
         if "name" in self.data:
             self.net.name = str(self.data["name"])
+        substitute_parameters(self.doc, {})
+        return self.build_parts()
+
+    def build_parts(self) -> Network:
+        """Everything but the top-level checks (shared by included files)."""
         self._schedules()
         self._modes()
         self._nodes()
+        self._includes()
         self._elements()
         self._controls()
         self._monitors()
-        self._solver()
-        self._log()
-        self._check_ports_used()
+        if not self.prefix:
+            self._solver()
+            self._log()
+            self._check_ports_used()
         return self.net
+
+    # -- include -------------------------------------------------------------
+    def _includes(self) -> None:
+        section = check_mapping(self.doc, ("include",), self.data.get("include", {}) or {})
+        for name, body in section.items():
+            path = ("include", name)
+            check_name(self.doc, path, name, "include name")
+            body = check_mapping(self.doc, path, body)
+            check_keys(self.doc, path, body, ("file", "parameters", "connect", "description"), required=("file",))
+            file = Path(self.doc.file).parent / str(body["file"])
+            if str(file.resolve()) in self.stack:
+                raise self.err(f"include cycle: {file} includes itself", path + ("file",))
+            if not file.is_file():
+                raise self.err(f"cannot read included file {str(body['file'])!r}", path + ("file",),
+                               allowed="a path relative to this file")
+            sub_doc = load_yaml(file)
+            check_keys(sub_doc, (), sub_doc.data, SUB_KEYS, required=("format-version",))
+            external = sub_doc.data.get("external", []) or []
+            if not isinstance(external, list):
+                raise sub_doc.error("external must be a list of node names", ("external",))
+            connect = check_mapping(self.doc, path + ("connect",), body.get("connect", {}) or {})
+            check_keys(self.doc, path + ("connect",), connect, [str(e) for e in external],
+                       required=[str(e) for e in external])
+            mapping = {}
+            for local, node in connect.items():
+                if self.q_node(str(node)) not in self.node_specs:
+                    raise self.err(f"unknown node {node!r} for {local!r}", path + ("connect", local),
+                                   suggestions=did_you_mean(str(node), self._local_nodes()))
+                mapping[str(local)] = self.q_node(str(node))
+            overrides = check_mapping(self.doc, path + ("parameters",), body.get("parameters", {}) or {})
+            overrides = {k: self.absolute(v) for k, v in overrides.items()}
+            substitute_parameters(sub_doc, overrides, self.doc, path + ("parameters",))
+            child = NetworkBuilder(sub_doc, parent=self, prefix=self.q(name) + ".", external=mapping,
+                                   stack=self.stack)
+            child.build_parts()
+
+    def _local_nodes(self) -> list[str]:
+        return [n[len(self.prefix):] for n in self.node_specs if n.startswith(self.prefix)] + list(self.external)
 
     # -- inputs (schedules) ----------------------------------------------
     def _schedules(self) -> None:
@@ -125,7 +219,7 @@ class NetworkBuilder:
         for name, body in section.items():
             path = ("inputs", name)
             check_name(self.doc, path, name, "input name")
-            self.net.schedules[name] = self._schedule(name, body, path)
+            self.net.schedules[self.q(name)] = self._schedule(self.q(name), body, path)
 
     def _schedule(self, name: str, body, path) -> ScheduleSpec:
         doc = self.doc
@@ -214,7 +308,7 @@ class NetworkBuilder:
                 for f in frm:
                     check_choice(self.doc, sp + ("from",), f, values, "mode value")
                 switches.append(ModeSwitch(self._condition(sw["when"], sp + ("when",)), to, frm))
-            self.net.modes[name] = ModeSpec(name, values, initial, switches, self.doc.loc(path))
+            self.net.modes[self.q(name)] = ModeSpec(self.q(name), values, initial, switches, self.doc.loc(path))
 
     def _condition(self, text, path) -> Condition:
         m = CONDITION_RE.match(str(text))
@@ -227,7 +321,8 @@ class NetworkBuilder:
             value = to_si(rhs, "s", doc=self.doc, path=path)
         else:
             value = to_si_base(rhs, doc=self.doc, path=path)
-            self.pending_monitors.append((lhs, path))
+            lhs = self.q_path(lhs)
+            self.pending_monitors.append((lhs, path, self.doc))
         return Condition(lhs, op, value, self.doc.loc(path))
 
     # -- nodes ------------------------------------------------------------
@@ -246,7 +341,10 @@ class NetworkBuilder:
             cls = registry.lookup("node", model)
             extra = [k for k in cls.params]
             check_keys(self.doc, path, body, NODE_KEYS + tuple(extra))
-            spec = ComponentSpec(name, "node", model, domain=domain, location=self.doc.loc(path, key=True))
+            if name in self.external:
+                raise self.err(f"node {name!r} is declared external: the including network provides it", path,
+                               key=True)
+            spec = ComponentSpec(self.q(name), "node", model, domain=domain, location=self.doc.loc(path, key=True))
             for pname in cls.params:
                 if pname in body:
                     self._set_param(spec, cls.params[pname], pname, body[pname], path + (pname,))
@@ -265,7 +363,7 @@ class NetworkBuilder:
                                                          signal=False)
             self._fill_params(spec, cls, path)
             self._init_and_trim(spec, cls, body, path, allowed_init=self._node_init_keys(domain))
-            self.node_specs[name] = spec
+            self.node_specs[self.q(name)] = spec
             self.net.nodes.append(spec)
 
     def _node_model(self, body, path, domain) -> str:
@@ -295,20 +393,20 @@ class NetworkBuilder:
         for name, body in section.items():
             path = ("elements", name)
             check_name(self.doc, path, name, "element name")
-            if name in self.node_specs:
+            if self.q(name) in self.node_specs:
                 raise self.err(f"duplicate name {name!r}: already used by a node", path, key=True)
             body = check_mapping(self.doc, path, body)
             cls = self._type(body, path, "element")
             check_keys(self.doc, path, body, ELEMENT_KEYS + tuple(cls.params) + tuple(cls.inputs),
                        required=("type", "ports") if cls.ports else ("type",))
-            spec = ComponentSpec(name, "element", cls.type_name, location=self.doc.loc(path, key=True))
+            spec = ComponentSpec(self.q(name), "element", cls.type_name, location=self.doc.loc(path, key=True))
             self._ports(spec, cls, body.get("ports", {}), path + ("ports",))
             self._values(spec, cls, body, path, signal=False)
             self._init_and_trim(spec, cls, body, path, allowed_init=list(cls.unknowns))
-            self.element_specs[name] = spec
+            self.element_specs[self.q(name)] = spec
             self.net.elements.append(spec)
             if "control" in body:
-                self._annotation(spec, cls, body["control"], path + ("control",))
+                self._annotation(name, cls, body["control"], path + ("control",))
 
     def _type(self, body, path, kind):
         tname = body.get("type")
@@ -323,22 +421,23 @@ class NetworkBuilder:
                    required=[p for p, d in cls.ports.items() if not d.optional])
         for pname, node in ports.items():
             ppath = path + (pname,)
-            if node not in self.node_specs:
+            qualified = self.q_node(str(node))
+            if qualified not in self.node_specs:
                 raise self.err(f"unknown node {node!r} on port {pname!r}", ppath,
-                               allowed="a name from nodes:", suggestions=did_you_mean(node, self.node_specs))
+                               allowed="a name from nodes:", suggestions=did_you_mean(str(node), self._local_nodes()))
             want = cls.ports[pname].domain
-            have = self.node_specs[node].domain
+            have = self.node_specs[qualified].domain
             if want != have:
                 raise self.err(f"domain mismatch: port {pname!r} of {cls.type_name} is {want}, node {node!r} "
                                f"is {have}", ppath, allowed=f"a {want} node")
-            spec.ports[pname] = node
+            spec.ports[pname] = qualified
 
-    def _annotation(self, element: ComponentSpec, ecls, body, path) -> None:
+    def _annotation(self, element: str, ecls, body, path) -> None:
         body = check_mapping(self.doc, path, body)
         if ecls.actuated is None:
             raise self.err(f"element type {ecls.type_name} has no actuated input for a control", path)
-        target = body.get("actuates", f"elements.{element.name}.{ecls.actuated}")
-        self._control(element.name, dict(body, actuates=target), path)
+        target = body.get("actuates", f"elements.{element}.{ecls.actuated}")
+        self._control(element, dict(body, actuates=target), path)
 
     # -- controls -------------------------------------------------------------
     def _controls(self) -> None:
@@ -349,6 +448,7 @@ class NetworkBuilder:
             self._control(name, check_mapping(self.doc, path, body), path)
 
     def _control(self, name, body, path) -> None:
+        name = self.q(name)
         if name in self.control_specs:
             raise self.err(f"duplicate control name {name!r}", path, key=True)
         cls = self._type(body, path, "control")
@@ -369,11 +469,13 @@ class NetworkBuilder:
 
     def _actuate(self, spec, cls, target, path) -> None:
         parts = str(target).split(".")
-        if len(parts) != 3 or parts[0] != "elements":
+        if len(parts) < 3 or parts[0] != "elements":
             raise self.err(f"cannot actuate {target!r}", path, allowed="elements.<element>.<input>")
-        _, ename, iname = parts
+        local, iname = ".".join(parts[1:-1]), parts[-1]
+        ename = self.q(local)
         if ename not in self.element_specs:
-            raise self.err(f"unknown element {ename!r}", path, suggestions=did_you_mean(ename, self.element_specs))
+            known = [e[len(self.prefix):] for e in self.element_specs if e.startswith(self.prefix)]
+            raise self.err(f"unknown element {local!r}", path, suggestions=did_you_mean(local, known))
         element = self.element_specs[ename]
         ecls = registry.lookup("element", element.type_name)
         if iname not in ecls.inputs:
@@ -441,19 +543,22 @@ class NetworkBuilder:
         loc = doc.loc(path)
         if isinstance(value, str) and value.startswith("inputs."):
             name = value[len("inputs."):]
+            name = name if isinstance(value, AbsoluteRef) else self.q(name)
             if name not in self.net.schedules:
                 raise self.err(f"unknown input {value!r}", path, allowed="a name from inputs:",
                                suggestions=did_you_mean(name, self.net.schedules))
             return InputRef("schedule", name=name, location=loc)
         if isinstance(value, str) and value.startswith("modes."):
             name = value[len("modes."):]
+            name = name if isinstance(value, AbsoluteRef) else self.q(name)
             if name not in self.net.modes:
                 raise self.err(f"unknown mode {value!r}", path, suggestions=did_you_mean(name, self.net.modes))
             return InputRef("mode", name=name, location=loc)
         if isinstance(value, dict):
             if set(value) == {"from"}:
-                self.pending_monitors.append((str(value["from"]), path + ("from",)))
-                return InputRef("variable", name=str(value["from"]), location=doc.loc(path + ("from",)))
+                source = self.q_path(value["from"] if isinstance(value["from"], AbsoluteRef) else str(value["from"]))
+                self.pending_monitors.append((source, path + ("from",), self.doc))
+                return InputRef("variable", name=source, location=doc.loc(path + ("from",)))
             sched_name = f"{spec.path}.{path[-1]}"
             self.net.schedules[sched_name] = self._schedule(sched_name, value, path)
             return InputRef("schedule", name=sched_name, location=loc)
@@ -504,35 +609,38 @@ class NetworkBuilder:
             check_keys(self.doc, path, body, ("variable", "max", "min", "description"), required=("variable",))
             if "max" not in body and "min" not in body:
                 raise self.err("a monitor needs max, min or both", path, allowed="max: <value>, min: <value>")
-            variable = str(body["variable"])
+            variable = self.q_path(str(body["variable"]))
             unit = self.check_variable(variable, path + ("variable",))
             lim = {}
             for key in ("max", "min"):
                 if key in body:
                     lim[key] = (to_si(body[key], unit, doc=self.doc, path=path + (key,)) if unit
                                 else to_si_base(body[key], doc=self.doc, path=path + (key,)))
-            self.net.monitors.append(MonitorSpec(name, variable, lim.get("max"), lim.get("min"), self.doc.loc(path)))
-        for variable, path in self.pending_monitors:
-            self.check_variable(variable, path)
+            self.net.monitors.append(MonitorSpec(self.q(name), variable, lim.get("max"), lim.get("min"),
+                                                 self.doc.loc(path)))
+        if not self.prefix:
+            for variable, path, doc in self.pending_monitors:
+                self.check_variable(variable, path, doc)
 
-    def check_variable(self, variable: str, path) -> str | None:
-        """Validate a variable path against the declarations; return its SI unit."""
+    def check_variable(self, variable: str, path, doc: Doc | None = None) -> str | None:
+        """Validate a (qualified) variable path against the declarations; return its SI unit."""
+        doc = doc or self.doc
         parts = variable.split(".")
         tables = {"nodes": self.node_specs, "elements": self.element_specs, "controls": self.control_specs}
-        if len(parts) != 3 or parts[0] not in tables:
-            raise self.err(f"cannot read variable path {variable!r}", path,
-                           allowed="nodes.<node>.<var>, elements.<element>.<var>, controls.<control>.<signal>")
-        section, name, var = parts
+        if len(parts) < 3 or parts[0] not in tables:
+            raise doc.error(f"cannot read variable path {variable!r}", tuple(path),
+                            allowed="nodes.<node>.<var>, elements.<element>.<var>, controls.<control>.<signal>")
+        section, name, var = parts[0], ".".join(parts[1:-1]), parts[-1]
         specs = tables[section]
         if name not in specs:
-            raise self.err(f"unknown {section[:-1]} {name!r} in {variable!r}", path,
-                           suggestions=did_you_mean(name, specs))
+            raise doc.error(f"unknown {section[:-1]} {name!r} in {variable!r}", tuple(path),
+                            suggestions=did_you_mean(name, specs))
         spec = specs[name]
         cls = registry.lookup(spec.kind, spec.type_name)
         names = {**{u: d.unit for u, d in cls.unknowns.items()}, **{o: d.unit for o, d in cls.outputs.items()}}
         if var not in names:
-            raise self.err(f"{spec.type_name} {name!r} has no variable {var!r}", path,
-                           allowed=", ".join(sorted(names)), suggestions=did_you_mean(var, names))
+            raise doc.error(f"{spec.type_name} {name!r} has no variable {var!r}", tuple(path),
+                            allowed=", ".join(sorted(names)), suggestions=did_you_mean(var, names))
         return None if spec.kind == "control" else names[var]
 
     def _solver(self) -> None:
@@ -564,8 +672,8 @@ class NetworkBuilder:
         if "variables" in body:
             items = _as_list(self.doc, body["variables"], ("log", "variables"))
             for i, var in enumerate(items):
-                self.check_variable(str(var), ("log", "variables", i))
-            self.net.log_variables = [str(v) for v in items]
+                self.check_variable(self.q_path(str(var)), ("log", "variables", i))
+            self.net.log_variables = [self.q_path(str(v)) for v in items]
 
     def _check_ports_used(self) -> None:
         used = {n for e in self.net.elements for n in e.ports.values()}
@@ -573,6 +681,44 @@ class NetworkBuilder:
             if spec.name not in used:
                 raise InputError(f"node {spec.name!r} is not connected to any element port", spec.location,
                                  allowed="connect it (elements.<e>.ports) or remove it")
+
+
+PARAM_RE = re.compile(r"^\$\{?([A-Za-z_][A-Za-z0-9_]*)\}?$")
+
+
+def substitute_parameters(doc: Doc, overrides: dict, parent: Doc | None = None, parent_path=()) -> None:
+    """Replace every value written `$name` (or `${name}`) by the file's parameter `name`.
+
+    Defaults come from the file's `parameters:` section; an including network's
+    `parameters:` override them (unknown names there are errors in the including file).
+    """
+    defaults = doc.data.get("parameters", {}) or {}
+    if not isinstance(defaults, dict):
+        raise doc.error("parameters must be a mapping of name: default value", ("parameters",))
+    for key in overrides:
+        if key not in defaults:
+            raise parent.error(f"unknown parameter {key!r} of the included network", tuple(parent_path) + (key,),
+                               key=True, allowed=", ".join(sorted(defaults)) or "(none declared)",
+                               suggestions=did_you_mean(key, defaults))
+    values = {**defaults, **overrides}
+
+    def walk(node, path):
+        items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+        for key, value in list(items):
+            if isinstance(value, str):
+                m = PARAM_RE.match(value)
+                if m:
+                    if m.group(1) not in values:
+                        raise doc.error(f"unknown parameter {value!r}", path + (key,),
+                                        allowed=", ".join(sorted(values)) or "(none declared)",
+                                        suggestions=did_you_mean(m.group(1), values))
+                    node[key] = values[m.group(1)]
+            elif isinstance(value, (dict, list)):
+                walk(value, path + (key,))
+
+    for section, body in doc.data.items():
+        if section != "parameters" and isinstance(body, (dict, list)):
+            walk(body, (section,))
 
 
 def _as_list(doc, value, path) -> list:
