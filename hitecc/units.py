@@ -171,8 +171,19 @@ def to_si(value, si_unit: str, *, doc=None, path=(), what: str = "") -> float:
     number, unit_text = float(m.group(1)), m.group(2)
     if not unit_text:
         return number  # "3" written as a string: a bare number, i.e. SI
+    affine = _AFFINE.get((unit_text, si_unit))
+    if affine is not None:  # pint parsing costs ~0.5 ms; a network repeats few units
+        return number * affine[0] + affine[1]
     unit = _parse_unit(unit_text, value, doc, path, what)
-    return _convert(number, unit, value, si_unit, doc, path, what)
+    result = _convert(number, unit, value, si_unit, doc, path, what)
+    # every unit conversion is affine (offsets only for temperatures): cache a*x + b
+    zero = _convert(0.0, unit, value, si_unit, doc, path, what)
+    one = _convert(1.0, unit, value, si_unit, doc, path, what)
+    _AFFINE[(unit_text, si_unit)] = (one - zero, zero)
+    return result
+
+
+_AFFINE: dict[tuple[str, str], tuple[float, float]] = {}
 
 
 def to_si_array(values, si_unit: str, *, doc=None, path=(), what: str = "") -> np.ndarray:

@@ -28,8 +28,12 @@ from hitecc.errors import InputError, Location
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also resolves plain `1e5`, `2E-3` as floats (YAML 1.1 wants a dot)."""
+# libyaml's parser is about 10x faster than the pure-Python one; both are safe loaders.
+_SafeBase = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _Loader(_SafeBase):
+    """Safe loader that also resolves plain `1e5`, `2E-3` as floats (YAML 1.1 wants a dot)."""
 
 
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float",
