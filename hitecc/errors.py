@@ -97,6 +97,7 @@ class SolverError(Exception):
     def __init__(self, message: str, worst: list[WorstResidual] | None = None, t: float | None = None,
                  y=None):
         self.message = message
+        self.jacobian = None  # the singular matrix, when that is the failure
         self.worst = worst or []
         self.t = t
         self.y = y

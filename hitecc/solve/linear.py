@@ -7,6 +7,8 @@ dense LAPACK for small systems later) can change in one place.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
@@ -28,7 +30,9 @@ class Factorization:
             dense = matrix.toarray()
             if not np.all(np.isfinite(dense)):
                 raise DomainError("non-finite entry in the Jacobian")
-            self._dense = scipy.linalg.lu_factor(dense, check_finite=False)
+            with warnings.catch_warnings():  # singularity is checked below and reported by name
+                warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+                self._dense = scipy.linalg.lu_factor(dense, check_finite=False)
             self._lu = None
             # lu_factor does not raise on singular matrices: check the pivots.
             piv = np.abs(np.diag(self._dense[0]))

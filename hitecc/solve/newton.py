@@ -64,13 +64,21 @@ def _clip(z, lower, upper, zs):
 def newton_solve(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndarray], sp.spmatrix],
                  z0: np.ndarray, z_scale: np.ndarray, r_scale: np.ndarray, lower: np.ndarray,
                  upper: np.ndarray, options: NewtonOptions | None = None,
-                 describe=None, what: str = "steady solve") -> tuple[np.ndarray, NewtonStats]:
-    """Solve fun(z) = 0; raise SolverError naming the worst residuals on failure."""
+                 describe=None, what: str = "steady solve", explain_singular=None) -> tuple[np.ndarray, NewtonStats]:
+    """Solve fun(z) = 0; raise SolverError naming the worst residuals on failure.
+
+    `explain_singular(J)` (optional) turns a singular Jacobian into a sentence naming
+    the undetermined unknowns and the dependent equations.
+    """
     options = options or NewtonOptions()
     stats = NewtonStats()
     try:
         return _newton(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
     except SolverError as first:
+        if first.message.startswith("singular Jacobian") and explain_singular is not None:
+            J = first.jacobian
+            raise SolverError(f"{what}: singular Jacobian: {explain_singular(J, z_scale, r_scale)}",
+                              worst=[], y=first.y) from None
         try:
             return _ptc(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
         except SolverError:
@@ -103,7 +111,9 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
                 stats.factorisations += 1
                 lu = factorize(J)
             except (np.linalg.LinAlgError, DomainError) as exc:
-                raise SolverError(f"singular Jacobian ({exc})", y=z) from None
+                err = SolverError(f"singular Jacobian ({exc})", y=z)
+                err.jacobian = J
+                raise err from None
         dz = -lu.solve(r)
         if not np.all(np.isfinite(dz)):
             raise SolverError("non-finite Newton step", y=z)

@@ -37,9 +37,29 @@ def _solve_mixed(system, t, y, yd, use_yd, options, stats, what):
         return system.mixed_jacobian(t, yy, yyd, use_yd)
 
     z, st = newton_solve(fun, jac, z0, system.scale, system.residual_scale, lower, upper, options,
-                         describe=system.describe_worst, what=what)
+                         describe=system.describe_worst, what=what,
+                         explain_singular=lambda J, zs, rs: explain_singular(system, J, zs, rs, use_yd))
     stats.add(st)
     return split(z)
+
+
+def explain_singular(system, J, z_scale, r_scale, use_yd, limit: int = 6) -> str:
+    """Name the unknowns a singular Jacobian leaves free and the equations that are dependent,
+    from the smallest singular vectors of the scaled matrix (dense: diagnostics only)."""
+    n = J.shape[0]
+    if n > 4000:
+        return "the network is too large to name the cause here (run `hitecc check`)"
+    scaled = (np.asarray(J.todense()) / r_scale[:, None]) * z_scale[None, :]
+    u, s, vt = np.linalg.svd(scaled)
+    k = max(1, int(np.sum(s < 1e-10 * s[0]))) if s[0] > 0 else n
+    names = system.layout.unknown_names
+    free = np.abs(vt[-k:]).max(axis=0)
+    dep = np.abs(u[:, -k:]).max(axis=1)
+    owners = [f"{o}.{e}" for o, e in zip(system.layout.equation_owner, system.layout.equation_name, strict=True)]
+    cols = [f"{'d/dt ' if use_yd[j] else ''}{names[j]}" for j in np.argsort(-free)[:limit] if free[j] > 1e-3]
+    rows = [owners[i] for i in np.argsort(-dep)[:limit] if dep[i] > 1e-3]
+    return (f"{k} degree(s) of freedom undetermined among [{', '.join(cols)}]; dependent equations "
+            f"[{', '.join(rows)}] (an isolated storage without trim: freeze, or nothing fixing a level?)")
 
 
 def solve_consistent(system, t: float, y: np.ndarray, yd: np.ndarray | None = None,
