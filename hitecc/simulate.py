@@ -60,6 +60,13 @@ class Sampler:
         for mname in layout.mode_names:
             names.append(f"modes.{mname}")
             units.append("index")
+        self.group_modes = []  # (group, positions): switched components record their mode index
+        for group in layout.groups:
+            if len(group.cls.modes) > 1:
+                self.group_modes.append((group, np.arange(len(names), len(names) + group.n)))
+                for spec in group.specs:
+                    names.append(f"{spec.path}.mode")
+                    units.append("index: " + ", ".join(group.cls.modes))
         self.monitor_pos = len(names)
         for m in sim.monitors:
             names.append(f"monitors.{m.spec.name}")
@@ -84,6 +91,8 @@ class Sampler:
         out[self.schedule_pos:self.schedule_pos + n_s] = ctx.schedule_values
         n_m = len(ctx.mode_values)
         out[self.mode_pos:self.mode_pos + n_m] = ctx.mode_values
+        for group, pos in self.group_modes:
+            out[pos] = group.mode
         out[self.monitor_pos:] = monitor_flags
         return out
 
@@ -198,6 +207,7 @@ class Simulation:
                 recorder = Recorder(rrd, names, {n: sampler.units[n] for n in names},
                                     recording_name=self.network.name,
                                     properties={"network": self.network.file})
+                recorder.log_graph(*self._topology())
                 record_s += time.perf_counter() - r0
             t0 = 0.0
             y, yd = self.trim(t0)
@@ -257,6 +267,14 @@ class Simulation:
         return Result(self.network.name, np.array(times), data, sampler.names, sampler.units,
                       [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
                       events, final, list(istats.step_sizes) if istats is not None else [])
+
+    def _topology(self):
+        """Graph vertices (nodes and elements) and port edges for the recording."""
+        net = self.network
+        vertices = [(f"nodes.{n.name}", n.name, "node") for n in net.nodes]
+        vertices += [(f"elements.{e.name}", e.name, "element") for e in net.elements]
+        edges = [(f"elements.{e.name}", f"nodes.{node}") for e in net.elements for node in e.ports.values()]
+        return vertices, edges
 
     def _solver_stats(self, istats) -> dict:
         ns = self.newton_stats
