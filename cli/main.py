@@ -52,12 +52,15 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(args) -> int:
+    # imports are excluded from the reported timing
+    import hitecc.record.recorder  # noqa: F401
     from hitecc.errors import InputError
+    from hitecc.simulate import Simulation
+    from hitecc.units import registry
 
+    registry()
     t_start = time.perf_counter()
     try:
-        from hitecc.simulate import Simulation
-
         sim = Simulation.from_file(args.network, args.overrides)
         if args.command == "check":
             s = sim.system

@@ -186,6 +186,7 @@ class Simulation:
         record_s = 0.0
         status, error = "ok", None
         istats = None
+        last_iterate: dict[str, float] = {}
         start = time.perf_counter()
 
         def record(t, y, yd):
@@ -253,6 +254,8 @@ class Simulation:
                     timing.transient_s = time.perf_counter() - t_tr
         except SolverError as exc:
             status, error = "failed", exc.format()
+            if exc.y is not None and len(exc.y) == self.system.n:
+                last_iterate = dict(zip(self.layout.unknown_names, map(float, exc.y), strict=True))
             if recorder is not None:
                 recorder.event(times[-1] if times else 0.0, error, "ERROR")
         finally:
@@ -264,6 +267,8 @@ class Simulation:
         timing.total_s = timing.load_s + (time.perf_counter() - start)
         data = np.array(rows) if rows else np.zeros((0, len(sampler.names)))
         final = {n: float(data[-1, k]) for k, n in enumerate(sampler.names)} if len(rows) else {}
+        if last_iterate:  # the failed solve's last iterate says more than the last good output
+            final = {**final, **last_iterate}
         return Result(self.network.name, np.array(times), data, sampler.names, sampler.units,
                       [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
                       events, final, list(istats.step_sizes) if istats is not None else [])

@@ -62,7 +62,10 @@ def registry():
     if _REGISTRY is None:
         import pint  # lazy: keeps `import hitecc` fast
 
-        ureg = pint.UnitRegistry()
+        try:  # pint's definition cache (user cache dir) cuts the build from ~0.3 s to ~0.02 s
+            ureg = pint.UnitRegistry(cache_folder=":auto:")
+        except Exception:  # read-only home, no appdirs: build without the cache
+            ureg = pint.UnitRegistry()
         for name, definition in (("rpm", "rpm = revolution / minute"), ("lbm", "lbm = pound"),
                                  ("m2", "m2 = meter ** 2"), ("m3", "m3 = meter ** 3")):
             if name not in ureg:

@@ -13,11 +13,11 @@
 
 from __future__ import annotations
 
-import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
+from hitecc.assembly.graph import domain_subgraphs
 from hitecc.errors import InputError, Location
 
 
@@ -128,18 +128,9 @@ def _mask(scaled: sp.csr_matrix) -> sp.csr_matrix:
 
 def check_references(network, file: str) -> None:
     """Each connected sub-network of a domain needs a boundary or storage node."""
-    graph = nx.Graph()
     kinds = {n.name: n.type_name for n in network.nodes}
-    domain = {n.name: n.domain for n in network.nodes}
     location = {n.name: n.location for n in network.nodes}
-    for n in network.nodes:
-        graph.add_node(n.name)
-    for e in network.elements:
-        nodes = list(e.ports.values())
-        for a, b in zip(nodes, nodes[1:], strict=False):
-            if domain[a] == domain[b]:
-                graph.add_edge(a, b)
-    for component in nx.connected_components(graph):
+    for component in domain_subgraphs(network):
         if not any(not kinds[n].endswith("-junction") for n in component):
             names = sorted(component)
             raise InputError(f"floating sub-network with no reference: nodes [{_names(names)}] have no "

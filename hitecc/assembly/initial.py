@@ -10,8 +10,9 @@ information copy the across values of the nearest node that has some
 
 from __future__ import annotations
 
-import networkx as nx
 import numpy as np
+
+from hitecc.assembly.graph import network_graph
 
 
 class InitView:
@@ -70,19 +71,14 @@ def initial_state(layout) -> np.ndarray:
 
 
 def _propagate_node_guesses(layout, y0: np.ndarray, given: set) -> None:
-    graph = nx.Graph()
-    net = layout.network
-    for e in net.elements:
-        nodes = list(e.ports.values())
-        for a in nodes:
-            graph.add_edge(("e", e.name), ("n", a))
+    graph = network_graph(layout.network)
     for domain, names in layout.domain_node_names.items():
         for idx in layout.across_idx[domain].values():
             known = [n for k, n in enumerate(names) if int(idx[k]) in given]
             if not known or len(known) == len(names):
                 continue
             local = {n: k for k, n in enumerate(names)}
-            sources = [("n", n) for n in known if ("n", n) in graph]
+            sources = [("node", n) for n in known if ("node", n) in graph]
             if not sources:
                 continue
             # multi-source BFS: each node takes the value of the nearest informed node
@@ -98,8 +94,8 @@ def _propagate_node_guesses(layout, y0: np.ndarray, given: set) -> None:
                 frontier = nxt
             for n in names:
                 k = local[n]
-                if int(idx[k]) in given or ("n", n) not in owner:
+                if int(idx[k]) in given or ("node", n) not in owner:
                     continue
-                src = owner[("n", n)][1]
+                src = owner[("node", n)][1]
                 if layout.node_domain[src] == domain:
                     y0[idx[k]] = y0[idx[local[src]]]

@@ -36,9 +36,15 @@ def _solve_mixed(system, t, y, yd, use_yd, options, stats, what):
         yy, yyd = split(z)
         return system.mixed_jacobian(t, yy, yyd, use_yd)
 
-    z, st = newton_solve(fun, jac, z0, system.scale, system.residual_scale, lower, upper, options,
-                         describe=system.describe_worst, what=what,
-                         explain_singular=lambda J, zs, rs: explain_singular(system, J, zs, rs, use_yd))
+    try:
+        z, st = newton_solve(fun, jac, z0, system.scale, system.residual_scale, lower, upper, options,
+                             describe=system.describe_worst, what=what,
+                             explain_singular=lambda J, zs, rs: explain_singular(system, J, zs, rs, use_yd))
+    except SolverError as exc:
+        if exc.y is not None and len(exc.y) == len(z0):
+            exc.y = split(exc.y)[0]  # report the last iterate as unknown values
+        exc.t = t
+        raise
     stats.add(st)
     return split(z)
 
