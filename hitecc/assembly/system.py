@@ -49,6 +49,12 @@ class System:
         self.lower = np.full(self.n, -np.inf)
         self.upper = np.full(self.n, np.inf)
         self._set_unknown_attributes()
+        self.carried_unknowns = np.zeros(self.n, dtype=bool)
+        self.carried_rows = np.zeros(layout.n_equations, dtype=bool)
+        for g in layout.groups:
+            for uname, ename in g.cls.carried.items():
+                self.carried_unknowns[g.unknown_idx[uname]] = True
+                self.carried_rows[g.eq_rows[ename]] = True
         self.pattern = build_pattern(layout)
         self.fd_full = ColouredFD(self.pattern)
         self.fd_diff = ColouredFD(self.pattern, self.differential)
@@ -72,6 +78,10 @@ class System:
                     lo, hi = var.bounds
                 self.lower[idx] = -np.inf if lo is None else lo
                 self.upper[idx] = np.inf if hi is None else hi
+                extra = group.cls.unknown_bounds(group).get(uname)
+                if extra is not None:
+                    self.lower[idx] = np.maximum(self.lower[idx], extra[0])
+                    self.upper[idx] = np.minimum(self.upper[idx], extra[1])
                 if decl.differential:
                     self.differential[idx] = True
                     for i, spec in enumerate(group.specs):

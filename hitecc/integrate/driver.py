@@ -137,9 +137,10 @@ class _Run:
         if self.on_output is not None:
             self.on_output(t, y.copy(), yd.copy())
 
-    def _emit_through(self, t_new: float, dense) -> None:
+    def _emit_through(self, t_new: float, dense, inclusive: bool = True) -> None:
         st = self.stepper
-        while self.i_out < len(self.outs) and self.outs[self.i_out] <= t_new:
+        while self.i_out < len(self.outs) and (self.outs[self.i_out] < t_new or
+                                               (inclusive and self.outs[self.i_out] == t_new)):
             s = float(self.outs[self.i_out])
             self.i_out += 1
             if s == t_new:
@@ -205,6 +206,14 @@ class _Run:
             pre, post = g_pre[k], self.g[k]
             if post < 0 and abs(post - pre) <= 1e-9 * max(abs(pre), abs(post)) + 1e-12 * abs(g_ref[k]):
                 self.continuing[k] = post
+        # An action can put another function clearly past its zero (a PI released from its upper
+        # limit already below its lower one): that event happens at this same instant. "Clearly":
+        # beyond 1e-6 of the largest function value, so a function left within the location
+        # tolerance of the zero just crossed (the other side of the same limit) does not chatter.
+        clear = 1e-6 * float(np.max(np.abs(self.g), initial=0.0))
+        newly = [k for k in range(len(self.g)) if self.g[k] > clear and g_pre[k] < 0 and k not in fired]
+        if newly:
+            self._fire(t, newly, g_ref)
 
     def _update_continuing(self) -> None:
         """Re-arm a continuing event once it has passed its zero or moved away from it."""
@@ -273,15 +282,18 @@ class _Run:
             stats.step_sizes.append(float(t_new - t))
             self.g = self.g_new
             self._update_continuing()
-            self._emit_through(t_new, dense)
+            at_breakpoint = t_new == t_bp and not fired
+            # an output on a breakpoint shows the state after the jump (emitted after the restart)
+            self._emit_through(t_new, dense, inclusive=not at_breakpoint)
             if self.on_step is not None and self.on_step(t_new, st.y.copy(), st.yd.copy()) == "stop":
                 if self.last_output < t_new:
                     self._emit(t_new, st.y, st.yd)
                 break
             if fired:
                 self._fire(t_new, sorted(fired), g_start)
-            elif t_new == t_bp:
+            elif at_breakpoint:
                 self._restart_at_breakpoint(t_new)
+                self._emit_through(t_new, None)
         return stats
 
 

@@ -40,6 +40,9 @@ class Component:
 
     # node models: YAML `boundary:` keys -> input names
     boundary_keys: ClassVar[dict[str, str]] = {}
+    # node models: quantities carried by the flow (unknown -> its balance equation), which a
+    # trim may hold while it finds the flows first
+    carried: ClassVar[dict[str, str]] = {}
 
     def evaluate(self, v) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -57,6 +60,11 @@ class Component:
 
     def event_action(self, name: str, index: int, state) -> None:
         """React to event `name` of instance `index` (default: nothing)."""
+
+    @classmethod
+    def unknown_bounds(cls, group) -> dict:
+        """Per-instance bounds that depend on parameters: {unknown: (lower array, upper array)}."""
+        return {}
 
     @classmethod
     def validate(cls, group) -> None:

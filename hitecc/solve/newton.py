@@ -75,13 +75,12 @@ def newton_solve(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndar
     try:
         return _newton(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
     except SolverError as first:
-        if first.message.startswith("singular Jacobian") and explain_singular is not None:
-            J = first.jacobian
-            raise SolverError(f"{what}: singular Jacobian: {explain_singular(J, z_scale, r_scale)}",
-                              worst=[], y=first.y) from None
         try:
             return _ptc(fun, jac, z0, z_scale, r_scale, lower, upper, options, stats), stats
         except SolverError:
+            if first.jacobian is not None and explain_singular is not None:
+                raise SolverError(f"{what}: singular Jacobian: "
+                                  f"{explain_singular(first.jacobian, z_scale, r_scale)}", y=first.y) from None
             z_last = first.y if first.y is not None else z0
             r_last = _safe_eval(fun, z_last, stats)
             worst = describe(r_last) if (describe and r_last is not None) else []
@@ -101,11 +100,13 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
     if np.max(np.abs(r / rs), initial=0.0) < opt.tol:
         return z
     lu = None
+    fresh = False  # is the factorisation from the current iterate?
     norm = _norm(r, rs)
     for _ in range(opt.max_iter):
         stats.iterations += 1
         if lu is None:
             stats.jacobians += 1
+            fresh = True
             J = jac(z)
             try:
                 stats.factorisations += 1
@@ -127,14 +128,15 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
                     break
             lam *= 0.5
         else:
-            if lu is not None and stats.jacobians and r_new is not None:
-                # A stale Jacobian may be the cause: retry once with a fresh one.
+            if not fresh:
+                # A stale Jacobian may be the cause: retry with one from this iterate.
                 lu = None
                 continue
             raise SolverError("line search failed", y=z)
         step = np.max(np.abs(z_new - z) / zs, initial=0.0)
         ratio = norm_new / norm if norm > 0 else 0.0
         z, r, norm = z_new, r_new, norm_new
+        fresh = False
         if np.max(np.abs(r / rs), initial=0.0) < opt.tol and step < max(opt.tol * 1e3, 1e-6):
             return z
         if ratio > opt.reuse_ratio or lam < 1.0:
@@ -148,7 +150,7 @@ def _ptc(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: NewtonSt
     if r is None:
         raise SolverError("residual undefined at the initial guess", y=z)
     d = rs / zs
-    dtau = 1e-3
+    dtau = 1e-2
     norm = _norm(r, rs)
     for _ in range(opt.ptc_max_iter):
         if np.max(np.abs(r / rs), initial=0.0) < opt.tol:
@@ -168,6 +170,11 @@ def _ptc(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: NewtonSt
             dtau *= 0.1
             continue
         norm_new = _norm(r_new, rs)
-        dtau = min(dtau * max(norm / max(norm_new, 1e-300), 0.1), 1e12)
+        if norm_new > 10.0 * norm:  # too bold: shorten the pseudo-step and retry from z
+            dtau *= 0.25
+            continue
+        # switched evolution relaxation, with a minimum growth so slow progress still speeds up
+        growth = norm / max(norm_new, 1e-300)
+        dtau = min(dtau * (max(growth, 2.0) if norm_new < norm else max(growth, 0.5)), 1e15)
         z, r, norm = z_new, r_new, norm_new
     raise SolverError("pseudo-transient continuation did not converge", y=z)

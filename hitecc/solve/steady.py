@@ -19,34 +19,64 @@ from hitecc.errors import SolverError
 from hitecc.solve.newton import NewtonOptions, NewtonStats, newton_solve
 
 
-def _solve_mixed(system, t, y, yd, use_yd, options, stats, what):
-    # z_j is yd_j where use_yd, else y_j. Bounds and scales only constrain y entries.
-    z0 = np.where(use_yd, yd, y)
-    lower = np.where(use_yd, -np.inf, system.lower)
-    upper = np.where(use_yd, np.inf, system.upper)
+def _solve_mixed(system, t, y, yd, use_yd, options, stats, what, hold=None, drop=None):
+    """Newton over z (z_j = yd_j where use_yd, else y_j). `hold` unknowns keep their values and
+    the `drop` rows are left out (a reduced pre-solve); bounds only constrain y entries."""
+    z_full = np.where(use_yd, yd, y)
+    cols = np.arange(len(y)) if hold is None else np.flatnonzero(~hold)
+    rows = np.arange(len(y)) if drop is None else np.flatnonzero(~drop)
+    lower = np.where(use_yd, -np.inf, system.lower)[cols]
+    upper = np.where(use_yd, np.inf, system.upper)[cols]
 
     def split(z):
-        return np.where(use_yd, y, z), np.where(use_yd, z, yd)
+        full = z_full.copy()
+        full[cols] = z
+        return np.where(use_yd, y, full), np.where(use_yd, full, yd)
 
     def fun(z):
         yy, yyd = split(z)
-        return system.residual(t, yy, yyd)
+        return system.residual(t, yy, yyd)[rows]
 
     def jac(z):
         yy, yyd = split(z)
-        return system.mixed_jacobian(t, yy, yyd, use_yd)
+        jac = system.mixed_jacobian(t, yy, yyd, use_yd)
+        return jac if hold is None else jac.tocsr()[rows][:, cols].tocsc()
+
+    def describe(r):
+        full = np.zeros(len(y))
+        full[rows] = r
+        return system.describe_worst(full)
 
     try:
-        z, st = newton_solve(fun, jac, z0, system.scale, system.residual_scale, lower, upper, options,
-                             describe=system.describe_worst, what=what,
-                             explain_singular=lambda J, zs, rs: explain_singular(system, J, zs, rs, use_yd))
+        z, st = newton_solve(fun, jac, z_full[cols], system.scale[cols], system.residual_scale[rows], lower, upper,
+                             options, describe=describe, what=what,
+                             explain_singular=None if hold is not None else
+                             (lambda J, zs, rs: explain_singular(system, J, zs, rs, use_yd)))
     except SolverError as exc:
-        if exc.y is not None and len(exc.y) == len(z0):
+        if exc.y is not None and len(exc.y) == len(cols):
             exc.y = split(exc.y)[0]  # report the last iterate as unknown values
         exc.t = t
         raise
     stats.add(st)
     return split(z)
+
+
+def _trim_once(system, t, y, use_yd, options, stats):
+    """Trim from y; if Newton fails, pre-solve with carried quantities (enthalpy, gas temperature)
+    held at their guesses and their balances left out, then solve everything from there: at zero
+    flow the energy balances are nearly singular, so flows must be found first."""
+    yd0 = np.zeros_like(y)
+    try:
+        return _solve_mixed(system, t, y, yd0, use_yd, options, stats, "trim")
+    except SolverError as first:
+        hold, drop = system.carried_unknowns & ~use_yd, system.carried_rows
+        if not hold.any():
+            raise
+        try:
+            y1, _ = _solve_mixed(system, t, y, yd0, use_yd, options, stats, "trim (flow pre-solve)", hold, drop)
+            return _solve_mixed(system, t, y1, yd0, use_yd, options, stats, "trim")
+        except SolverError:
+            raise first from None
 
 
 def explain_singular(system, J, z_scale, r_scale, use_yd, limit: int = 6) -> str:
@@ -87,7 +117,7 @@ def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
     use_yd = system.differential & system.freeze
     y = y0.copy()
     for _ in range(max_mode_passes):
-        y, yd = _solve_mixed(system, t, y, np.zeros_like(y), use_yd, options, stats, "trim")
+        y, yd = _trim_once(system, t, y, use_yd, options, stats)
         g = system.event_values(t, y, yd)
         fired = [k for k in np.flatnonzero(g > 0.0) if system.layout.event_owner[k][0] >= 0]
         if not fired:

@@ -32,6 +32,7 @@ class _GasNode(Component):
 class GasJunction(_GasNode):
     """Massless gas node. Equations: sum(m_dot out) = 0; sum(H_dot out) = 0."""
 
+    carried = {"T": "energy"}
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 3e5)}
 
@@ -52,6 +53,7 @@ class GasVolume(_GasNode):
 
     params = {**GAS_PARAMS, "volume": Param("m^3", bounds=(0.0, None), strictly_positive=True,
                                              doc="gas volume")}
+    carried = {"T": "energy"}
     unknowns = {"p": Unknown("Pa", 1e5, differential=True), "T": Unknown("K", 300.0, differential=True)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 3e5)}
 
@@ -64,10 +66,15 @@ class GasVolume(_GasNode):
 
 @register("gas-boundary")
 class GasBoundary(_GasNode):
-    """Fixed p, T gas reservoir. Inputs p_set, T_set (YAML `boundary: {p: ..., T: ...}`)."""
+    """Fixed p, T gas reservoir.
+
+    Unknowns: p [Pa], T [K]. Equations: p = p_set; T = T_set (it absorbs any flow).
+    Inputs: p_set, T_set (YAML `boundary: {p: ..., T: ...}`).
+    """
 
     inputs = {"p_set": Input("Pa"), "T_set": Input("K")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
+    carried = {"T": "T_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}
     equations = {"p_fixed": Equation("Pa", 1e5), "T_fixed": Equation("K", 300.0)}
 

@@ -29,6 +29,15 @@ class _LiquidNode(Component):
             group.cache["fluids"] = groups
         return groups
 
+    @classmethod
+    def unknown_bounds(cls, group) -> dict:
+        """Enthalpy stays within the fluid model's temperature range (keeps Newton in it)."""
+        lo, hi = np.empty(group.n), np.empty(group.n)
+        for model, sel in cls.fluid_groups(group):
+            lo[sel] = model.h_from_T(1e5, model.T_min)
+            hi[sel] = model.h_from_T(1e5, model.T_max)
+        return {"h": (lo, hi)}
+
     def properties(self, v) -> None:
         p, h = v["p"], v["h"]
         groups = self.fluid_groups(v.group)
@@ -70,6 +79,7 @@ class LiquidJunction(_LiquidNode):
     Parameters: fluid.
     """
 
+    carried = {"h": "energy"}
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 1e5)}
     outputs = _liquid_outputs()
@@ -92,6 +102,7 @@ class LiquidVolume(_LiquidNode):
 
     params = {**_LiquidNode.params, "volume": Param("m^3", bounds=(0.0, None), strictly_positive=True,
                                                      doc="liquid volume")}
+    carried = {"h": "energy"}
     unknowns = {"p": Unknown("Pa", 1e5, differential=True), "h": Unknown("J/kg", 1e5, differential=True)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 1e5)}
     outputs = _liquid_outputs()
@@ -114,6 +125,7 @@ class LiquidBoundary(_LiquidNode):
 
     inputs = {"p_set": Input("Pa", doc="boundary pressure"), "T_set": Input("K", doc="boundary temperature")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
+    carried = {"h": "h_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}
     equations = {"p_fixed": Equation("Pa", 1e5), "h_fixed": Equation("J/kg", 1e5)}
     outputs = _liquid_outputs()

@@ -113,7 +113,11 @@ class ShaftInertia(_ShaftNode):
 
 @register("rotational-boundary")
 class ShaftSpeed(_ShaftNode):
-    """Prescribed shaft speed. Input omega_set (YAML `boundary: {omega: ...}`)."""
+    """Prescribed shaft speed.
+
+    Unknown: omega [rad/s]. Equation: omega = omega_set (it absorbs any torque).
+    Input: omega_set (YAML `boundary: {omega: ...}`).
+    """
 
     inputs = {"omega_set": Input("rad/s")}
     boundary_keys = {"omega": "omega_set"}

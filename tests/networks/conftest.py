@@ -14,9 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fluids.friction import Churchill_1977
-from scipy.optimize import root
-
 from hitecc.library.liquid.fluids import FLUIDS
+from scipy.optimize import root
 
 NETWORKS = Path(__file__).parents[2] / "networks"
 G0 = 9.80665

@@ -95,8 +95,9 @@ def test_tank_heats_at_the_shaft_power(transient, liquid_loop):
     """Energy balance of the frozen-in-trim tank: all shaft work ends up in the water.
 
     Rigid tank, constant mass: rho V dh/dt - V dp/dt = P_shaft and drho = 0, i.e.
-    dp/dt = beta alpha / cp dh/dt. Integrated with the trapezoidal rule over the
-    recorded shaft power (smooth, so the quadrature error is far below 1e-4).
+    dp/dt = beta alpha / cp dh/dt. The shaft power comes from the independent loop solve at
+    each recorded tank state (and must equal the recorded one); dh/dt is integrated with the
+    trapezoidal rule over the 0.05 s outputs (measured agreement 9e-6 of the rise).
     """
     r = transient
     w = liquid_loop

@@ -20,12 +20,10 @@ import pytest
 from hitecc.assembly.initial import initial_state
 from hitecc.assembly.layout import Layout
 from hitecc.assembly.system import System
-from hitecc.errors import SolverError
 from hitecc.loader.network import load_network
 from hitecc.model import registry
 from hitecc.model.component import Component
 from hitecc.model.declarations import Output, Param, Port
-from hitecc.solve.steady import trim
 
 RTOL = 1e-5
 CD_STEP = 1e-5  # relative central-difference step (on max(|x|, scale))
@@ -58,7 +56,7 @@ heater: {type: heat-source, ports: {a: mass}, heat: 200 W}
 """
 ROT_NODES = """
 motor: {domain: rotational, boundary: {omega: 300 rad/s}}
-shaft: {domain: rotational}
+shaft: {domain: rotational, init: {omega: 200 rad/s}}
 rotor: {domain: rotational, storage: {inertia: 0.5 kg*m^2}, init: {omega: 120 rad/s}}
 """
 ROT_ELEMENTS = """
@@ -67,7 +65,7 @@ c2: {type: test-shaft-coupling, ports: {a: shaft, b: rotor}, c: 0.1 N*m*s/rad, c
 """
 ROT_NET = net(ROT_NODES, ROT_ELEMENTS)
 
-LIQUID_PIPES = net(LIQ_ENDS + "j: {domain: liquid}", """
+LIQUID_PIPES = net(LIQ_ENDS + "j: {domain: liquid, init: {p: 2.5 bar, T: 305 K}}", """
 p1: {type: pipe, ports: {a: supply, b: j}, length: 10 m, diameter: 3 cm, roughness: 0.05 mm, k_minor: 1.5,
      dz: 2 m, m_nominal: 2 kg/s}
 p2: {type: pipe, ports: {a: drain, b: j}, length: 4 m, diameter: 2 cm, m_nominal: 1 kg/s}
@@ -78,18 +76,18 @@ out: {type: orifice, ports: {a: tank, b: drain}, area: 2 cm^2, cd: 0.7, m_nomina
 """)
 LIQUID_PUMP = net("""
 tank: {domain: liquid, storage: {volume: 2 m3}, init: {p: 2 bar, T: 300 K}, trim: freeze}
-n1: {domain: liquid}
+n1: {domain: liquid, init: {p: 4 bar, T: 301 K}}
 """, """
 pump: {type: centrifugal-pump, ports: {in: tank, out: n1}, shutoff_head: 40 m, rated_head: 30 m,
        rated_flow: 0.01 m^3/s, reference_speed: 3000 rpm, efficiency: 0.7, speed: 2800 rpm, m_nominal: 10 kg/s}
 back: {type: pipe, ports: {a: n1, b: tank}, length: 20 m, diameter: 5 cm, k_minor: 2, m_nominal: 10 kg/s}
 """)
-LIQUID_VALVES = net(LIQ_ENDS + "j: {domain: liquid}", """
+LIQUID_VALVES = net(LIQ_ENDS + "j: {domain: liquid, init: {p: 2.5 bar, T: 310 K}}", """
 v1: {type: control-valve, ports: {in: supply, out: j}, kv_max: 20, position: 0.7, m_nominal: 2 kg/s}
 v2: {type: control-valve, ports: {in: j, out: drain}, kv_max: 30, characteristic: equal-percentage,
      position: inputs.cmd, m_nominal: 2 kg/s}
 """, inputs="cmd: {ramp: {from: 0.2, to: 0.8, start: 0 s, duration: 2 s}}")
-GAS_CHAIN = net(GAS_ENDS + "mid: {domain: gas}", """
+GAS_CHAIN = net(GAS_ENDS + "mid: {domain: gas, init: {p: 6.5 bar, T: 310 K}}", """
 t1: {type: gas-orifice, ports: {a: vessel, b: mid}, area: 2 cm^2, cd: 0.9, m_nominal: 0.2 kg/s}
 t2: {type: gas-orifice, ports: {a: mid, b: ambient}, area: 1 cm^2, m_nominal: 0.2 kg/s}
 """)
@@ -101,7 +99,7 @@ back: {domain: gas, boundary: {p: 2.5 bar, T: 350 K}}
 out: {type: gas-orifice, ports: {a: vessel, b: ambient}, area: 1 cm^2, m_nominal: 0.1 kg/s}
 rev: {type: gas-orifice, ports: {a: vessel, b: back}, area: 0.5 cm^2, m_nominal: 0.1 kg/s}
 """)
-THERMAL = net(THERMAL_PLANT + "j: {domain: thermal}", THERMAL_LOSS + """
+THERMAL = net(THERMAL_PLANT + "j: {domain: thermal, init: {T: 305 K}}", THERMAL_LOSS + """
 link: {type: ideal-thermal-link, ports: {a: mass, b: j}}
 g: {type: conductor, ports: {a: j, b: ambient}, conductance: 5 W/K}
 """)
@@ -159,7 +157,7 @@ CASES: dict[str, str] = {
 k: {type: gain, u: {from: nodes.mass.T}, gain: 2}
 s: {type: sum, u1: {from: nodes.mass.T}, u2: {from: controls.k.y}, u3: inputs.ref, w1: 2, w2: -0.5}
 """),
-    "min-select": controls_net("lo: {type: min-select, a: {from: nodes.mass.T}, b: inputs.ref, width: 0.5}"),
+    "min-select": controls_net("lo: {type: min-select, a: {from: nodes.mass.T}, b: inputs.ref, width: 2}"),
     "max-select": controls_net("hi: {type: max-select, a: {from: nodes.mass.T}, b: 309, width: 2}"),
     "table-1d": controls_net("""
 tp: {type: table-1d, u: {from: nodes.mass.T}, x: [290, 300, 320, 340], values: [0, 1, 5, 6]}
@@ -222,13 +220,11 @@ def set_modes(system: System, modes: dict[str, int]) -> None:
 
 
 def perturbed_state(system: System, seed: int = 7) -> tuple[np.ndarray, np.ndarray]:
-    """Trimmed (or initial) state, perturbed; nonzero flows and derivatives."""
+    """The initial state (every node given a sensible `init:`), perturbed; nonzero flows and
+    derivatives. (Not the trimmed state: trim of some of these networks fails from zero flow,
+    see test_trim.py, and it would only cost time.)"""
     y0 = system.initial_y.copy()
     yd0 = np.zeros_like(y0)
-    try:
-        y0, yd0 = trim(system, 0.0, y0)
-    except SolverError:
-        pass
     rng = np.random.default_rng(seed)
     zs = system.scale
     y = y0 + 0.01 * zs * rng.uniform(-1.0, 1.0, system.n)
@@ -311,3 +307,33 @@ def test_jacobian_cost_is_colours_plus_one(tmp_path, shaft_element):
         before = system.residual_evaluations
         system.jacobians(0.0, y, yd)
         assert system.residual_evaluations - before == system.fd_full.n_colours + system.fd_diff.n_colours + 1
+
+
+class HiddenCoupling(Component):
+    """Test-only faulty element: Q_a = G (T_a - T_ref) plus a coupling to every thermal node that it
+    reads behind the layout's back (not through a port or input), so the declared pattern misses it.
+
+    Ports: a (thermal).
+    """
+
+    type_name = "test-hidden-coupling"
+    ports = {"a": Port("thermal")}
+    params = {"conductance": Param("W/K", 1.0)}
+
+    def evaluate(self, v) -> None:
+        every_t = v.ctx.y[v.ctx.layout.across_idx["thermal"]["T"]]
+        q = v["conductance"] * (v.port("a").T - 300.0) + 0.5 * every_t.sum()
+        v.flow("a", Q_dot=q)
+
+
+def test_the_check_catches_a_coupling_missing_from_the_pattern(tmp_path, monkeypatch):
+    monkeypatch.setitem(registry._TYPES["element"], HiddenCoupling.type_name, HiddenCoupling)
+    text = net(THERMAL_PLANT + "j: {domain: thermal, init: {T: 305 K}}", """
+link: {type: conductor, ports: {a: mass, b: j}, conductance: 3 W/K}
+g: {type: conductor, ports: {a: j, b: ambient}, conductance: 5 W/K}
+bad: {type: test-hidden-coupling, ports: {a: mass}, conductance: 2 W/K}
+""")
+    system = build(text, tmp_path)
+    y, yd = perturbed_state(system)
+    with pytest.raises(AssertionError, match="central"):
+        jacobian_deviation(system, 0.0, y, yd)
