@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
 def _run(args) -> int:
     # imports are excluded from the reported timing
     import hitecc.record.recorder  # noqa: F401
-    from hitecc.errors import InputError
+    from hitecc.errors import InputError, Location
     from hitecc.simulate import Simulation
     from hitecc.units import registry
 
@@ -71,7 +71,11 @@ def _run(args) -> int:
         if args.t_end is not None:
             from hitecc.units import to_si
 
-            t_end = to_si(_number_or_text(args.t_end), "s", what="--t-end")
+            try:
+                t_end = to_si(_number_or_text(args.t_end), "s", what="--t-end")
+            except InputError as exc:
+                exc.location = Location(f"--t-end {args.t_end}")
+                raise
     except InputError as exc:
         print(exc.format(), file=sys.stderr)
         return EXIT_INPUT

@@ -121,7 +121,8 @@ def _parse_unit(unit_text: str, shown: str, doc, path, what: str = ""):
         raise _fail(doc, path, f"{prefix}cannot read '{shown}' as a quantity: unknown unit '{bad}'",
                     suggestions=did_you_mean(bad, COMMON_UNITS)) from None
     except Exception as exc:  # pint raises assorted syntax errors for malformed expressions
-        raise _fail(doc, path, f"{prefix}cannot read '{shown}' as a quantity: bad unit '{unit_text}' ({exc})",
+        detail = f" ({exc})" if str(exc).strip() else ""
+        raise _fail(doc, path, f"{prefix}cannot read '{shown}' as a quantity: bad unit '{unit_text}'{detail}",
                     suggestions=did_you_mean(unit_text, COMMON_UNITS)) from None
 
 
@@ -161,11 +162,24 @@ def _example(si_unit: str) -> str:
     return f"3 {units[1] if len(units) > 1 else units[0]}"
 
 
+def _float(value, doc, path, what) -> float:
+    try:
+        return float(value)
+    except OverflowError:
+        prefix = f"{what}: " if what else ""
+        raise _fail(doc, path, f"{prefix}number too large: {str(value)[:20]}...") from None
+
+
+def check_unit(unit: str, doc=None, path=(), what: str = ""):
+    """Validate a unit name on its own (a YAML `unit:` key)."""
+    return _parse_unit(unit.strip(), unit, doc, path, what)
+
+
 def to_si(value, si_unit: str, *, doc=None, path=(), what: str = "") -> float:
     """Convert a bare number (already SI) or a string like "3 bar" to a float in `si_unit`."""
     _check_number_type(value, si_unit, doc, path, what)
     if not isinstance(value, str):
-        return float(value)
+        return _float(value, doc, path, what)
     m = _QUANTITY_RE.fullmatch(value)
     if m is None:
         prefix = f"{what}: " if what else ""
@@ -232,7 +246,7 @@ def to_si_base(value, *, doc=None, path=(), what: str = "") -> float:
     """
     _check_number_type(value, "1", doc, path, what)
     if not isinstance(value, str):
-        return float(value)
+        return _float(value, doc, path, what)
     m = _QUANTITY_RE.fullmatch(value)
     if m is None:
         raise _fail(doc, path, f"cannot read '{value}' as a quantity: expected a number followed by a unit")

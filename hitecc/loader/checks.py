@@ -54,7 +54,8 @@ def check_keys(doc, path: tuple, mapping: dict, allowed: Iterable[str], required
                             suggestions=did_you_mean(key, allowed))
     for key in required:
         if key not in mapping:
-            raise doc.error(f"missing required key '{key}'", path, allowed=", ".join(allowed))
+            # point at the mapping's own key (`pipe1:`), not at the first line of its body
+            raise doc.error(f"missing required key '{key}'", path, key=bool(path), allowed=", ".join(allowed))
 
 
 def _allowed_text(choices: list[str]) -> str:

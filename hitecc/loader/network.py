@@ -7,10 +7,11 @@ sees raw YAML or units.
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
-from hitecc.errors import InputError, did_you_mean
+from hitecc.errors import InputError, Location, did_you_mean
 from hitecc.loader.checks import check_choice, check_keys, check_mapping, check_name
 from hitecc.loader.yaml_doc import Doc, load_yaml
 from hitecc.model import registry
@@ -27,9 +28,10 @@ from hitecc.model.network import (
     ScheduleSpec,
     SolverSpec,
 )
-from hitecc.units import to_si, to_si_base, to_si_list
+from hitecc.units import check_unit, to_si, to_si_base, to_si_list
 
 FORMAT_VERSION = 1
+OPTIONAL_SECTIONS = ("solver", "log", "inputs", "monitors", "modes", "controls")
 TOP_KEYS = ("format-version", "name", "description", "parameters", "include", "nodes", "elements", "controls",
             "inputs", "modes", "monitors", "solver", "log")
 SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "include", "nodes", "elements",
@@ -55,22 +57,26 @@ def load_network(path: str | Path, overrides: list[str] | None = None) -> Networ
 def apply_overrides(doc: Doc, overrides: list[str]) -> None:
     """`elements.pipe1.length=3 m`: set a value in the document before validation."""
     for text in overrides:
-        if "=" not in text:
-            raise InputError(f"--set {text!r}: expected PATH=VALUE", doc.loc(()),
-                             allowed="e.g. --set elements.pipe1.length=3m")
-        key, value = text.split("=", 1)
+        where = Location(f"{doc.file} (--set {text})")
+        key, _, value = text.partition("=")
         parts = key.strip().split(".")
+        if "=" not in text or not all(parts):
+            raise InputError(f"cannot read --set {text!r}: expected PATH=VALUE", where,
+                             allowed="PATH=VALUE, e.g. --set elements.pipe1.length=3m")
         node = doc.data
         for k, part in enumerate(parts[:-1]):
+            if isinstance(node, dict) and part not in node and k == 0 and part in OPTIONAL_SECTIONS:
+                node[part] = {}  # an optional section the file leaves out (solver:, log:)
             if not isinstance(node, dict) or part not in node:
                 here = ".".join(parts[:k + 1])
                 options = list(node) if isinstance(node, dict) else []
-                raise InputError(f"--set {key}: no entry {here!r} in the network", doc.loc(tuple(parts[:k])),
+                raise InputError(f"no entry {here!r} in the network", where.with_path(here),
                                  suggestions=did_you_mean(part, options))
             node = node[part]
         if not isinstance(node, dict):
-            raise InputError(f"--set {key}: {'.'.join(parts[:-1])!r} is not a mapping", doc.loc(tuple(parts[:-1])))
+            raise InputError(f"{'.'.join(parts[:-1])!r} is not a mapping", where.with_path(key))
         node[parts[-1]] = _parse_scalar(value.strip())
+        doc.redirect[tuple(parts)] = (where, f"--set {text}")
 
 
 def _parse_scalar(text: str):
@@ -205,7 +211,9 @@ class NetworkBuilder:
                 mapping[str(local)] = self.q_node(str(node))
             overrides = check_mapping(self.doc, path + ("parameters",), body.get("parameters", {}) or {})
             overrides = {k: self.absolute(v) for k, v in overrides.items()}
-            substitute_parameters(sub_doc, overrides, self.doc, path + ("parameters",))
+            redirect = {k: (self.doc.loc(path + ("parameters", k)),
+                            self.doc.source_line(self.doc.loc(path + ("parameters", k)).line)) for k in overrides}
+            substitute_parameters(sub_doc, overrides, self.doc, path + ("parameters",), redirect)
             child = NetworkBuilder(sub_doc, parent=self, prefix=self.q(name) + ".", external=mapping,
                                    stack=self.stack)
             child.build_parts()
@@ -275,7 +283,7 @@ class NetworkBuilder:
             return lambda x, p: to_si_base(x, doc=doc, path=p)
         if not isinstance(unit, str):
             raise self.err("unit must be a string such as 'bar'", unit_path)
-        to_si_base(f"1 {unit}", doc=doc, path=unit_path)  # validates the unit itself
+        check_unit(unit, doc=doc, path=unit_path)
 
         def conv(x, p):
             if isinstance(x, str):
@@ -294,17 +302,22 @@ class NetworkBuilder:
             check_name(self.doc, path, name, "mode name")
             body = check_mapping(self.doc, path, body)
             check_keys(self.doc, path, body, ("values", "initial", "switch", "description"), required=("initial",))
-            values = tuple(str(v) for v in body.get("values", ["on", "off"]))
-            initial = str(body["initial"])
+            text = self.doc.text_of
+            raw_values = _as_list(self.doc, body["values"], path + ("values",)) if "values" in body else ["on", "off"]
+            values = tuple(str(text(path + ("values", i), v)) for i, v in enumerate(raw_values))
+            initial = str(text(path + ("initial",), body["initial"]))
             check_choice(self.doc, path + ("initial",), initial, values, "mode value")
             switches = []
-            for k, sw in enumerate(body.get("switch", []) or []):
+            for k, sw in enumerate(_as_list(self.doc, body.get("switch", []) or [], path + ("switch",))):
                 sp = path + ("switch", k)
                 sw = check_mapping(self.doc, sp, sw)
                 check_keys(self.doc, sp, sw, ("when", "to", "from"), required=("when", "to"))
-                to = check_choice(self.doc, sp + ("to",), str(sw["to"]), values, "mode value")
+                to = check_choice(self.doc, sp + ("to",), str(text(sp + ("to",), sw["to"])), values, "mode value")
                 frm = sw.get("from", [])
-                frm = tuple(str(x) for x in (frm if isinstance(frm, list) else [frm]))
+                if isinstance(frm, list):
+                    frm = tuple(str(text(sp + ("from", i), x)) for i, x in enumerate(frm))
+                else:
+                    frm = (str(text(sp + ("from",), frm)),)
                 for f in frm:
                     check_choice(self.doc, sp + ("from",), f, values, "mode value")
                 switches.append(ModeSwitch(self._condition(sw["when"], sp + ("when",)), to, frm))
@@ -411,7 +424,7 @@ class NetworkBuilder:
     def _type(self, body, path, kind):
         tname = body.get("type")
         if tname is None:
-            raise self.err("missing required key 'type'", path, allowed=", ".join(registry.names(kind)))
+            raise self.err("missing required key 'type'", path, key=True, allowed=", ".join(registry.names(kind)))
         tname = check_choice(self.doc, path + ("type",), tname, registry.names(kind), f"{kind} type")
         return registry.lookup(kind, tname)
 
@@ -421,6 +434,7 @@ class NetworkBuilder:
                    required=[p for p, d in cls.ports.items() if not d.optional])
         for pname, node in ports.items():
             ppath = path + (pname,)
+            node = self.doc.text_of(ppath, node)
             qualified = self.q_node(str(node))
             if qualified not in self.node_specs:
                 raise self.err(f"unknown node {node!r} on port {pname!r}", ppath,
@@ -481,6 +495,10 @@ class NetworkBuilder:
         if iname not in ecls.inputs:
             raise self.err(f"{ecls.type_name} has no input {iname!r}", path, allowed=", ".join(ecls.inputs),
                            suggestions=did_you_mean(iname, ecls.inputs))
+        previous = element.inputs.get(iname)
+        if previous is not None and previous.kind == "variable" and previous.name.startswith("controls."):
+            raise self.err(f"{local}.{iname} is already actuated by {previous.name.rsplit('.', 1)[0]}", path,
+                           allowed="one control per input (combine signals with a sum or select block)")
         element.inputs[iname] = InputRef("variable", name=f"controls.{spec.name}.{cls.signal}",
                                          location=self.doc.loc(path))
 
@@ -498,14 +516,14 @@ class NetworkBuilder:
             if pname not in spec.params:
                 if decl.default is None:
                     raise self.err(f"missing required parameter {pname!r} ({decl.doc or decl.unit})", path,
-                                   allowed=f"{pname}: <value in {decl.unit}>")
+                                   key=bool(path), allowed=f"{pname}: <value in {decl.unit}>")
                 spec.params[pname] = decl.default
 
     def _set_param(self, spec, decl: Param, name, value, path, signal: bool = False) -> None:
         doc = self.doc
         spec.param_locations[name] = doc.loc(path)
         if decl.choices is not None:
-            spec.params[name] = check_choice(doc, path, value, decl.choices, name)
+            spec.params[name] = check_choice(doc, path, doc.text_of(path, value), decl.choices, name)
             return
         if decl.vector:
             items = _as_list(doc, value, path)
@@ -529,6 +547,8 @@ class NetworkBuilder:
     def _bounds(self, number, bounds, strict, unit, name, path) -> None:
         lo, hi = bounds
         shown = "" if unit == "1" else f" {unit}"
+        if not math.isfinite(number):
+            raise self.err(f"{name} = {number} is not a finite number", path, allowed="a finite value")
         if strict and number <= 0:
             raise self.err(f"{name} must be > 0, got {number:g}{shown}", path, allowed=f"{name} > 0{shown}")
         if lo is not None and number < lo:
@@ -546,7 +566,8 @@ class NetworkBuilder:
             name = name if isinstance(value, AbsoluteRef) else self.q(name)
             if name not in self.net.schedules:
                 raise self.err(f"unknown input {value!r}", path, allowed="a name from inputs:",
-                               suggestions=did_you_mean(name, self.net.schedules))
+                               suggestions=did_you_mean(name.removeprefix(self.prefix), self.net.schedules))
+            self._schedule_in_bounds(self.net.schedules[name], decl, path, path[-1])
             return InputRef("schedule", name=name, location=loc)
         if isinstance(value, str) and value.startswith("modes."):
             name = value[len("modes."):]
@@ -561,6 +582,10 @@ class NetworkBuilder:
                 return InputRef("variable", name=source, location=doc.loc(path + ("from",)))
             sched_name = f"{spec.path}.{path[-1]}"
             self.net.schedules[sched_name] = self._schedule(sched_name, value, path)
+            kind = next((k for k in ("table", "ramp", "step", "constant") if k in value), None)
+            value_path = {"table": path + ("table", "value"), "ramp": path + ("ramp",), "step": path + ("step",),
+                          "constant": path + ("constant",)}.get(kind, path)
+            self._schedule_in_bounds(self.net.schedules[sched_name], decl, value_path, path[-1])
             return InputRef("schedule", name=sched_name, location=loc)
         if signal and decl.unit == "1":
             number = to_si_base(value, doc=doc, path=path)
@@ -568,6 +593,15 @@ class NetworkBuilder:
             number = to_si(value, decl.unit, doc=doc, path=path)
         self._bounds(number, decl.bounds, False, decl.unit, path[-1], path)
         return InputRef("const", value=number, location=loc)
+
+    def _schedule_in_bounds(self, schedule: ScheduleSpec, decl: Input, path, name: str) -> None:
+        lo, hi = decl.bounds
+        values = schedule.values
+        if (lo is not None and min(values) < lo) or (hi is not None and max(values) > hi):
+            low = "-inf" if lo is None else f"{lo:g}"
+            high = "inf" if hi is None else f"{hi:g}"
+            raise self.err(f"{name}: input {schedule.name!r} takes values {min(values):g} to {max(values):g}, "
+                           f"outside the allowed range", path, allowed=f"{name} in [{low}, {high}]")
 
     def _init_and_trim(self, spec, cls, body, path, allowed_init) -> None:
         init = body.get("init")
@@ -580,6 +614,8 @@ class NetworkBuilder:
                     spec.init[key] = to_si_base(value, doc=self.doc, path=path + ("init", key))
                 else:
                     spec.init[key] = to_si(value, unit, doc=self.doc, path=path + ("init", key))
+                    positive = spec.kind == "node" and key in ("p", "T")  # absolute pressure, temperature
+                    self._bounds(spec.init[key], (None, None), positive, unit, key, path + ("init", key))
         trim = body.get("trim")
         if trim is not None:
             differential = [u for u, d in cls.unknowns.items() if d.differential]
@@ -657,8 +693,10 @@ class NetworkBuilder:
                 setattr(s, key, body[key])
                 continue
             value = to_si(body[key], unit, doc=self.doc, path=path)
-            if value <= 0:
-                raise self.err(f"{key} must be > 0", path)
+            if not math.isfinite(value) or value <= 0:
+                raise self.err(f"{key} must be > 0 (and finite)", path)
+            if key in ("max_order", "newton_max_iter") and value != int(value):
+                raise self.err(f"{key} must be a whole number, got {value:g}", path, allowed="1, 2, 3, ...")
             setattr(s, key, int(value) if key in ("max_order", "newton_max_iter") else value)
         if not 1 <= s.max_order <= 5:
             raise self.err("max_order must be 1 to 5", ("solver", "max_order"))
@@ -686,7 +724,8 @@ class NetworkBuilder:
 PARAM_RE = re.compile(r"^\$\{?([A-Za-z_][A-Za-z0-9_]*)\}?$")
 
 
-def substitute_parameters(doc: Doc, overrides: dict, parent: Doc | None = None, parent_path=()) -> None:
+def substitute_parameters(doc: Doc, overrides: dict, parent: Doc | None = None, parent_path=(),
+                          redirect: dict | None = None) -> None:
     """Replace every value written `$name` (or `${name}`) by the file's parameter `name`.
 
     Defaults come from the file's `parameters:` section; an including network's
@@ -713,6 +752,8 @@ def substitute_parameters(doc: Doc, overrides: dict, parent: Doc | None = None, 
                                         allowed=", ".join(sorted(values)) or "(none declared)",
                                         suggestions=did_you_mean(m.group(1), values))
                     node[key] = values[m.group(1)]
+                    if redirect and m.group(1) in redirect:  # errors in it belong to the including file
+                        doc.redirect[path + (key,)] = redirect[m.group(1)]
             elif isinstance(value, (dict, list)):
                 walk(value, path + (key,))
 

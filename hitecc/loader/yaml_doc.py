@@ -62,6 +62,18 @@ class Doc:
         self.locs: dict[tuple, tuple[int, int]] = locs
         self.key_locs: dict[tuple, tuple[int, int]] = key_locs
         self._lines = text.splitlines()
+        # source text of plain scalars YAML 1.1 read as booleans (`on`, `no`): names and choices
+        # must be read as written
+        self.raw_text: dict[tuple, str] = {}
+        # values written elsewhere (a --set override, an including file's parameter):
+        # path -> (Location, source line) reported instead of this file's position
+        self.redirect: dict[tuple, tuple[Location, str | None]] = {}
+
+    def text_of(self, path: tuple, value):
+        """A scalar as the user wrote it (booleans back to `on`/`no`), for names and choices."""
+        if isinstance(value, bool):
+            return self.raw_text.get(tuple(path), str(value).lower())
+        return value
 
     def loc(self, path: tuple = (), key: bool = False) -> Location:
         """Location of the value (or, with `key=True`, of the mapping key) at `path`.
@@ -70,6 +82,9 @@ class Doc:
         nearest recorded ancestor, so errors always point somewhere useful.
         """
         path = tuple(path)
+        for n in range(len(path), 0, -1):
+            if path[:n] in self.redirect:
+                return self.redirect[path[:n]][0].with_path(render_path(path))
         if key and path in self.key_locs:
             line, col = self.key_locs[path]
             return Location(self.file, line, col, render_path(path))
@@ -88,8 +103,14 @@ class Doc:
               suggestions: list[str] | None = None) -> InputError:
         """An InputError located at `path`, with the source line for the caret display."""
         loc = self.loc(path, key=key)
+        source = self.source_line(loc.line)
+        path = tuple(path)
+        for n in range(len(path), 0, -1):
+            if path[:n] in self.redirect:
+                source = self.redirect[path[:n]][1]
+                break
         return InputError(message, loc, allowed=allowed, suggestions=list(suggestions or []),
-                          source_line=self.source_line(loc.line))
+                          source_line=source)
 
 
 def load_yaml(path: str | Path) -> Doc:
@@ -97,7 +118,13 @@ def load_yaml(path: str | Path) -> Doc:
     file = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
+        raw = exc.object[:exc.start]
+        line = raw.count(b"\n") + 1
+        col = len(raw) - (raw.rfind(b"\n") + 1) + 1
+        raise InputError(f"cannot read file: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} is not valid "
+                         "utf-8)", Location(file, line, col), allowed="UTF-8 encoded YAML") from None
+    except OSError as exc:
         reason = getattr(exc, "strerror", None) or str(exc)
         raise InputError(f"cannot read file: {reason}", Location(file)) from None
     return load_yaml_text(text, file)
@@ -120,7 +147,9 @@ def load_yaml_text(text: str, file: str = "<string>") -> Doc:
         raise InputError(f"the top level of the file must be a mapping (key: value), got {what}",
                          Location(file, line, col), source_line=_line_of(text, line))
     data = conv.convert(root, ())
-    return Doc(data, file, text, conv.locs, conv.key_locs)
+    doc = Doc(data, file, text, conv.locs, conv.key_locs)
+    doc.raw_text = conv.raw_text
+    return doc
 
 
 class _Converter:
@@ -133,6 +162,7 @@ class _Converter:
         self.key_locs: dict[tuple, tuple[int, int]] = {}
         self.constructor = SafeConstructor()
         self._active: set[int] = set()  # node ids on the current branch: detects recursive aliases
+        self.raw_text: dict[tuple, str] = {}
 
     def fail(self, message: str, node) -> InputError:
         line, col = _mark(node)
@@ -141,7 +171,7 @@ class _Converter:
     def convert(self, node, path: tuple):
         self.locs[path] = _mark(node)
         if isinstance(node, ScalarNode):
-            return self.scalar(node)
+            return self.scalar(node, path)
         if id(node) in self._active:
             raise self.fail("recursive YAML alias (a value that contains itself)", node)
         self._active.add(id(node))
@@ -152,13 +182,15 @@ class _Converter:
         finally:
             self._active.discard(id(node))
 
-    def scalar(self, node: ScalarNode):
+    def scalar(self, node: ScalarNode, path: tuple = ()):
         try:
             value = self.constructor.construct_object(node, deep=True)
         except yaml.constructor.ConstructorError as exc:
             raise self.fail(f"invalid YAML value: {exc.problem}", node) from None
         if not isinstance(value, (str, int, float, bool, type(None))):
             value = node.value  # timestamps, binary...: keep the source text
+        if isinstance(value, bool):
+            self.raw_text[path] = node.value
         return value
 
     def key(self, node) -> str:
@@ -229,6 +261,8 @@ def _yaml_error(exc: yaml.MarkedYAMLError, text: str, file: str) -> InputError:
     mark = exc.problem_mark or exc.context_mark
     line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
     problem = exc.problem or "malformed YAML"
+    if mark is not None and "cannot start any token" in problem and text[mark.index:mark.index + 1] == "\t":
+        problem = "found a tab character '\\t': YAML indentation must use spaces"
     if exc.context:
         where = ""
         if exc.context_mark and exc.context_mark is not mark:

@@ -72,7 +72,8 @@ class GasBoundary(_GasNode):
     Inputs: p_set, T_set (YAML `boundary: {p: ..., T: ...}`).
     """
 
-    inputs = {"p_set": Input("Pa"), "T_set": Input("K")}
+    inputs = {"p_set": Input("Pa", bounds=(0.0, None), doc="boundary pressure (absolute)"),
+              "T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
     carried = {"T": "T_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}

@@ -123,7 +123,8 @@ class LiquidBoundary(_LiquidNode):
     Inputs: p [Pa], T [K] (constants or schedules).
     """
 
-    inputs = {"p_set": Input("Pa", doc="boundary pressure"), "T_set": Input("K", doc="boundary temperature")}
+    inputs = {"p_set": Input("Pa", bounds=(0.0, None), doc="boundary pressure (absolute)"),
+              "T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
     carried = {"h": "h_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}

@@ -49,7 +49,7 @@ class ThermalBoundary(_ThermalNode):
     Input: T_set [K] (YAML `boundary: {T: ...}`).
     """
 
-    inputs = {"T_set": Input("K", doc="boundary temperature")}
+    inputs = {"T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"T": "T_set"}
     unknowns = {"T": Unknown("K", 300.0)}
     equations = {"T_fixed": Equation("K", 300.0)}

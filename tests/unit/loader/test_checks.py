@@ -41,7 +41,7 @@ def test_missing_required_key(doc):
     with pytest.raises(InputError) as e:
         check_keys(doc, ("elements", "pipe1"), pipe, allowed=allowed, required=["length"])
     assert e.value.message == "missing required key 'length'"
-    assert e.value.location.line == 3  # the pipe1 mapping starts at its first key
+    assert e.value.location.line == 2  # at the `pipe1:` key, not the first line of its body
     check_keys(doc, ("elements", "pipe1"), pipe, allowed=allowed, required=["type"])
 
 
