@@ -64,6 +64,8 @@ class InputError(Exception):
             lines.append(f"  allowed: {self.allowed}")
         if self.suggestions:
             lines.append("  did you mean: " + ", ".join(repr(s) for s in self.suggestions) + "?")
+        if self.source_line is None and self.location.line:
+            self.source_line = _read_line(self.location.file, self.location.line)
         if self.source_line is not None and self.location.line:
             lines.append(f"  {self.location.line:>4} | {self.source_line.rstrip()}")
             lines.append("       | " + " " * max(self.location.col - 1, 0) + "^")
@@ -71,6 +73,18 @@ class InputError(Exception):
 
     def __str__(self) -> str:
         return self.format()
+
+
+def _read_line(file: str, line: int) -> str | None:
+    """The source line for the caret display when the raiser did not have the text at hand."""
+    try:
+        with open(file, encoding="utf-8") as handle:
+            for number, text in enumerate(handle, start=1):
+                if number == line:
+                    return text
+    except (OSError, UnicodeDecodeError):
+        return None
+    return None
 
 
 class DomainError(ArithmeticError):

@@ -38,7 +38,7 @@ SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "
             "controls", "inputs", "modes", "monitors")
 NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "description")
 ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
-CONTROL_KEYS = ("type", "actuates", "init", "sampled", "description")
+CONTROL_KEYS = ("type", "actuates", "init", "trim", "sampled", "description")
 STORAGE_MODEL = {"liquid": "liquid-volume", "gas": "gas-volume", "thermal": "thermal-capacity",
                  "rotational": "rotational-inertia"}
 SOLVER_KEYS = {"rtol": "1", "atol": "1", "dt_min": "s", "dt_max": "s", "dt_initial": "s", "t_end": "s",

@@ -187,7 +187,7 @@ CASES = [
     Case("control_actuates_unknown_input", "heat-source has no input 'heat_flow'", "'heat'"),
     Case("control_actuates_unknown_element", "unknown element 'heatr'", "'heater'"),
     Case("control_actuates_bad_path", "cannot actuate 'heater.heat'"),
-    Case("control_trim_key", "unknown key 'trim'"),
+    Case("control_trim_key", "unknown trim 'frozen'", "'freeze'"),
     Case("control_duplicate_name", "duplicate control name 'heater'"),
     Case("control_lag_zero_tau", "tau must be > 0"),
     Case("control_section_list", "expected a mapping, got a list"),
