@@ -42,6 +42,7 @@ class System:
     def __init__(self, layout: Layout):
         self.layout = layout
         self.n = layout.n_unknowns
+        self.unknown_names = layout.unknown_names
         self.scale = layout.scale
         self.residual_scale = layout.residual_scale
         self.differential = np.zeros(self.n, dtype=bool)

@@ -349,9 +349,14 @@ class BDFStepper:
         if self.failure:
             parts.append(self.failure)
         F = self.last_residual
+        names = getattr(self.problem, "unknown_names", None)
+
+        def name(i):
+            return names[i] if names is not None else f"y[{i}]"
+
         if scaled_error is not None:
             top = np.argsort(-np.abs(scaled_error))[:3]
-            parts.append("largest scaled errors: " + ", ".join(f"y[{i}] {scaled_error[i]:.3g}" for i in top))
+            parts.append("largest scaled errors: " + ", ".join(f"{name(i)} {scaled_error[i]:.3g}" for i in top))
         elif F is not None:
             r = np.abs(F) / self.res_scale
             top = np.argsort(-r)[:3]

@@ -36,7 +36,7 @@ TOP_KEYS = ("format-version", "name", "description", "parameters", "include", "n
             "inputs", "modes", "monitors", "solver", "log")
 SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "include", "nodes", "elements",
             "controls", "inputs", "modes", "monitors")
-NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "description")
+NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "control", "description")
 ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
 CONTROL_KEYS = ("type", "actuates", "init", "trim", "sampled", "description")
 STORAGE_MODEL = {"liquid": "liquid-volume", "gas": "gas-volume", "thermal": "thermal-capacity",
@@ -378,6 +378,8 @@ class NetworkBuilder:
             self._init_and_trim(spec, cls, body, path, allowed_init=self._node_init_keys(domain))
             self.node_specs[self.q(name)] = spec
             self.net.nodes.append(spec)
+            if "control" in body:
+                self._annotation(name, cls, body["control"], path + ("control",), section="nodes")
 
     def _node_model(self, body, path, domain) -> str:
         if "model" in body:
@@ -446,12 +448,14 @@ class NetworkBuilder:
                                f"is {have}", ppath, allowed=f"a {want} node")
             spec.ports[pname] = qualified
 
-    def _annotation(self, element: str, ecls, body, path) -> None:
+    def _annotation(self, owner: str, ocls, body, path, section: str = "elements") -> None:
+        """A `control:` written on a node or element: it actuates that vertex's input."""
         body = check_mapping(self.doc, path, body)
-        if ecls.actuated is None:
-            raise self.err(f"element type {ecls.type_name} has no actuated input for a control", path)
-        target = body.get("actuates", f"elements.{element}.{ecls.actuated}")
-        self._control(element, dict(body, actuates=target), path)
+        if ocls.actuated is None and "actuates" not in body:
+            raise self.err(f"{ocls.type_name} has no actuated input for a control", path,
+                           allowed=f"actuates: {section}.{owner}.<input>")
+        target = body.get("actuates", f"{section}.{owner}.{ocls.actuated}")
+        self._control(owner, dict(body, actuates=target), path)
 
     # -- controls -------------------------------------------------------------
     def _controls(self) -> None:
@@ -483,15 +487,17 @@ class NetworkBuilder:
 
     def _actuate(self, spec, cls, target, path) -> None:
         parts = str(target).split(".")
-        if len(parts) < 3 or parts[0] != "elements":
-            raise self.err(f"cannot actuate {target!r}", path, allowed="elements.<element>.<input>")
+        if len(parts) < 3 or parts[0] not in ("elements", "nodes"):
+            raise self.err(f"cannot actuate {target!r}", path,
+                           allowed="elements.<element>.<input> or nodes.<node>.<input>")
         local, iname = ".".join(parts[1:-1]), parts[-1]
-        ename = self.q(local)
-        if ename not in self.element_specs:
-            known = [e[len(self.prefix):] for e in self.element_specs if e.startswith(self.prefix)]
-            raise self.err(f"unknown element {local!r}", path, suggestions=did_you_mean(local, known))
-        element = self.element_specs[ename]
-        ecls = registry.lookup("element", element.type_name)
+        table, kind = (self.element_specs, "element") if parts[0] == "elements" else (self.node_specs, "node")
+        ename = self.q(local) if kind == "element" else self.q_node(local)
+        if ename not in table:
+            known = [e[len(self.prefix):] for e in table if e.startswith(self.prefix)]
+            raise self.err(f"unknown {kind} {local!r}", path, suggestions=did_you_mean(local, known))
+        element = table[ename]
+        ecls = registry.lookup(kind, element.type_name)
         if iname not in ecls.inputs:
             raise self.err(f"{ecls.type_name} has no input {iname!r}", path, allowed=", ".join(ecls.inputs),
                            suggestions=did_you_mean(iname, ecls.inputs))

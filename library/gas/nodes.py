@@ -75,6 +75,7 @@ class GasBoundary(_GasNode):
     inputs = {"p_set": Input("Pa", bounds=(0.0, None), doc="boundary pressure (absolute)"),
               "T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
+    actuated = "p_set"
     carried = {"T": "T_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}
     equations = {"p_fixed": Equation("Pa", 1e5), "T_fixed": Equation("K", 300.0)}

@@ -10,8 +10,8 @@ zero flow; every flow law is C1 through zero flow.
 from __future__ import annotations
 
 import numpy as np
-from hitecc.library.liquid.friction import churchill_f_re
 
+from hitecc.library.liquid.friction import churchill_f_re
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Output, Param, Port, Unknown
 from hitecc.model.registry import register

@@ -7,8 +7,8 @@ properties (T, rho, cp, mu, k) for the elements on their ports.
 from __future__ import annotations
 
 import numpy as np
-from hitecc.library.liquid.fluids import FLUIDS, fluid
 
+from hitecc.library.liquid.fluids import FLUIDS, fluid
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Param, Unknown
 from hitecc.model.registry import register
@@ -126,6 +126,7 @@ class LiquidBoundary(_LiquidNode):
     inputs = {"p_set": Input("Pa", bounds=(0.0, None), doc="boundary pressure (absolute)"),
               "T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"p": "p_set", "T": "T_set"}
+    actuated = "p_set"
     carried = {"h": "h_fixed"}
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}
     equations = {"p_fixed": Equation("Pa", 1e5), "h_fixed": Equation("J/kg", 1e5)}

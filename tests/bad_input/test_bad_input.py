@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+
 from hitecc.cli.main import main
 
 FIXTURES = Path(__file__).parent / "fixtures"

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import pytest
 import yaml
-from hitecc.cli.main import main
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from hitecc.cli.main import main
 from hitecc.loader.yaml_doc import load_yaml
 
 NETWORK_DIR = Path(__file__).resolve().parents[2] / "networks"

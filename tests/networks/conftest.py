@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fluids.friction import Churchill_1977
-from hitecc.library.liquid.fluids import FLUIDS
 from scipy.optimize import root
+
+from hitecc.library.liquid.fluids import FLUIDS
 
 NETWORKS = Path(__file__).parents[2] / "networks"
 G0 = 9.80665

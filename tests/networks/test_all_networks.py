@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-from hitecc.cli.main import main
 
+from hitecc.cli.main import main
 from hitecc.record.readback import read_rrd
 from hitecc.simulate import Simulation
 

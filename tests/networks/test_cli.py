@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+
 from hitecc.cli.main import main
 
 NETWORKS = Path(__file__).parents[2] / "networks"

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hitecc.library.liquid.fluids import FLUIDS
 
+from hitecc.library.liquid.fluids import FLUIDS
 from hitecc.record.readback import read_events, read_rrd
 from hitecc.simulate import Simulation
 

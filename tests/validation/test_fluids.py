@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from CoolProp.CoolProp import PropsSI
+
 from hitecc.library.liquid.fluids import FLUIDS
 
 T0, P0 = 300.0, 101325.0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fluids.friction import Churchill_1977, friction_factor, friction_laminar
+
 from hitecc.library.liquid.friction import churchill_f, churchill_f_re
 
 RE = np.logspace(0, 8, 401)
