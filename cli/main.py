@@ -1,45 +1,40 @@
-"""The `hitecc` command: `hitecc solve NET ...` and `hitecc check NET`.
+"""The `hitecc` command. Each subcommand lives in its own module with
+`add_parser(subparsers)` (which sets `handler`) and `run(args) -> int`.
 
-Exit codes: 0 ok, 2 bad input (a located message, never a traceback),
-3 solver failure (worst residuals named; what was recorded is kept),
-4 a monitor limit exceeded under --strict.
+Exit codes (hitecc.cli.exit_codes): 0 ok, 2 bad input (a located message,
+never a traceback), 3 solver failure (worst residuals named; what was
+recorded is kept), 4 a monitor limit exceeded under --strict, 1 an internal error.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
-import time
 import traceback
-from pathlib import Path
 
-EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_MONITOR, EXIT_INTERNAL = 0, 2, 3, 4, 1
+from hitecc.cli.exit_codes import EXIT_INTERNAL
+
+# one module per subcommand, in the order `hitecc --help` lists them
+COMMANDS = [
+    "hitecc.cli.solve",
+    "hitecc.cli.check",
+]
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hitecc", description="Transient network solver for TBCC systems")
     sub = parser.add_subparsers(dest="command", required=True)
-    solve = sub.add_parser("solve", help="trim a network and run its transient")
-    solve.add_argument("network")
-    solve.add_argument("--steady", action="store_true", help="trim only, no transient")
-    solve.add_argument("--t-end", type=str, default=None, help="end time (e.g. 10 or '10 s')")
-    solve.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
-                       help="override a value, e.g. elements.pipe1.length=3m (repeatable)")
-    solve.add_argument("--rrd", default=None, help="Rerun recording (default results/<network>.rrd)")
-    solve.add_argument("--json", default=None, help="JSON summary file, '-' for stdout")
-    solve.add_argument("--quiet", action="store_true", help="no progress bar or summary")
-    solve.add_argument("--strict", action="store_true", help="exit 4 if a monitor limit is exceeded")
-    check = sub.add_parser("check", help="load and check a network without solving")
-    check.add_argument("network")
-    check.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE")
+    for name in COMMANDS:
+        importlib.import_module(name).add_parser(sub)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return _run(args)
+        return args.handler(args)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
@@ -49,72 +44,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"internal error: {type(exc).__name__}: {exc} (set HITECC_DEBUG=1 for the traceback)",
               file=sys.stderr)
         return EXIT_INTERNAL
-
-
-def _run(args) -> int:
-    # imports are excluded from the reported timing
-    import hitecc.record.recorder  # noqa: F401
-    from hitecc.errors import InputError, Location
-    from hitecc.simulate import Simulation
-    from hitecc.units import registry
-
-    registry()
-    t_start = time.perf_counter()
-    try:
-        sim = Simulation.from_file(args.network, args.overrides)
-        if args.command == "check":
-            s = sim.system
-            print(f"{args.network}: ok ({s.n} unknowns, {s.pattern.nnz} nonzeros, "
-                  f"{s.fd_full.n_colours} colours)")
-            return EXIT_OK
-        t_end = None
-        if args.t_end is not None:
-            from hitecc.units import to_si
-
-            try:
-                t_end = to_si(_number_or_text(args.t_end), "s", what="--t-end")
-            except InputError as exc:
-                exc.location = Location(f"--t-end {args.t_end}")
-                raise
-    except InputError as exc:
-        print(exc.format(), file=sys.stderr)
-        return EXIT_INPUT
-    sim.load_s = time.perf_counter() - t_start
-    rrd = args.rrd or str(Path("results") / f"{Path(args.network).stem}.rrd")
-    result = sim.run(steady=args.steady, t_end=t_end, rrd=rrd, progress=not args.quiet)
-    summary = _summary(result, rrd)
-    if args.json:
-        from hitecc.record.summary import write_summary
-
-        write_summary(summary, args.json)
-    if not args.quiet and args.json != "-":
-        from hitecc.record.summary import format_summary
-
-        print(format_summary(summary))
-    if result.status != "ok":
-        print(result.error, file=sys.stderr)
-        print(f"recorded up to the failure: {rrd}", file=sys.stderr)
-        return EXIT_SOLVER
-    if args.strict and any(m["exceeded"] for m in result.monitors):
-        return EXIT_MONITOR
-    return EXIT_OK
-
-
-def _number_or_text(text: str):
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
-def _summary(result, rrd: str) -> dict:
-    from hitecc.record.summary import build_summary
-
-    return build_summary(network=result.network, final_values=result.final, monitors=result.monitors,
-                         solver=result.solver, sim_time_s=result.sim_time_s, timing=result.timing,
-                         extra={"status": result.status, "error": result.error, "rrd": rrd,
-                                "units": result.units,
-                                "events": [{"time": t, "event": e} for t, e in result.events]})
 
 
 if __name__ == "__main__":  # pragma: no cover
