@@ -6,6 +6,8 @@ import sys
 
 from hitecc.cli.exit_codes import EXIT_INPUT, EXIT_OK
 
+ORDER = 20
+
 
 def add_parser(sub) -> None:
     check = sub.add_parser("check", help="load and check a network without solving")

@@ -1,5 +1,7 @@
-"""The `hitecc` command. Each subcommand lives in its own module with
-`add_parser(subparsers)` (which sets `handler`) and `run(args) -> int`.
+"""The `hitecc` command. Each subcommand lives in its own module of this package
+with `ORDER` (its place in `hitecc --help`), `add_parser(subparsers)` (which sets
+`handler`) and `run(args) -> int`; modules are found by looking, so adding a
+command is adding a file.
 
 Exit codes (hitecc.cli.exit_codes): 0 ok, 2 bad input (a located message,
 never a traceback), 3 solver failure (worst residuals named; what was
@@ -11,23 +13,29 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import pkgutil
 import sys
 import traceback
 
+import hitecc.cli
 from hitecc.cli.exit_codes import EXIT_INTERNAL
 
-# one module per subcommand, in the order `hitecc --help` lists them
-COMMANDS = [
-    "hitecc.cli.solve",
-    "hitecc.cli.check",
-]
+
+def commands() -> list:
+    """Subcommand modules of this package (those with `add_parser`), by their ORDER."""
+    found = []
+    for info in pkgutil.iter_modules(hitecc.cli.__path__):
+        module = importlib.import_module(f"hitecc.cli.{info.name}")
+        if hasattr(module, "add_parser"):
+            found.append(module)
+    return sorted(found, key=lambda m: (getattr(m, "ORDER", 100), m.__name__))
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hitecc", description="Transient network solver for TBCC systems")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name in COMMANDS:
-        importlib.import_module(name).add_parser(sub)
+    for module in commands():
+        module.add_parser(sub)
     return parser
 
 

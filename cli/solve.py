@@ -8,6 +8,8 @@ from pathlib import Path
 
 from hitecc.cli.exit_codes import EXIT_INPUT, EXIT_MONITOR, EXIT_OK, EXIT_SOLVER
 
+ORDER = 10
+
 
 def add_parser(sub) -> None:
     solve = sub.add_parser("solve", help="trim a network and run its transient")
