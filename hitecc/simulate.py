@@ -171,8 +171,8 @@ class Simulation:
     def run(self, *, steady: bool = False, t_end: float | None = None, rrd: str | Path | None = None,
             progress: bool = False, output_interval: float | None = None) -> Result:
         """Trim, then (unless `steady`) integrate to t_end; record if `rrd` is given."""
+        from hitecc.record.blueprint import start_recording
         from hitecc.record.progress import Progress
-        from hitecc.record.recorder import Recorder
 
         solver = self.network.solver
         t_end = solver.t_end if t_end is None else t_end
@@ -205,10 +205,9 @@ class Simulation:
             if rrd is not None:
                 r0 = time.perf_counter()
                 names = sampler.recorded_names
-                recorder = Recorder(rrd, names, {n: sampler.units[n] for n in names},
-                                    recording_name=self.network.name,
-                                    properties={"network": self.network.file})
-                recorder.log_graph(*self._topology())
+                # default blueprint, run properties, graph mode colours and monitor limit series
+                recorder = start_recording(rrd, self.network, names, {n: sampler.units[n] for n in names},
+                                           *self._topology(), t_end=t_end, recording_name=self.network.name)
                 record_s += time.perf_counter() - r0
             t0 = 0.0
             y, yd = self.trim(t0)

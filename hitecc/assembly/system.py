@@ -191,9 +191,12 @@ class System:
         return f"{group.specs[inst].path}: {name}"
 
     def consistent_init(self, t: float, y: np.ndarray, yd: np.ndarray | None = None):
-        from hitecc.solve.steady import solve_consistent
+        """Consistent (y, yd) at t with differential values held, including the rates of the
+        algebraic unknowns (the integrator's first predictor needs them)."""
+        from hitecc.solve.steady import algebraic_rates, solve_consistent
 
-        return solve_consistent(self, t, y, yd)
+        y, yd = solve_consistent(self, t, y, yd)
+        return y, algebraic_rates(self, t, y, yd)
 
     # -- reporting ----------------------------------------------------------
     def describe_worst(self, r: np.ndarray, count: int = 5) -> list[WorstResidual]:

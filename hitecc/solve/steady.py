@@ -109,6 +109,26 @@ def solve_consistent(system, t: float, y: np.ndarray, yd: np.ndarray | None = No
                         f"consistent initialisation at t = {t:g} s")
 
 
+def algebraic_rates(system, t: float, y: np.ndarray, yd: np.ndarray, dt: float | None = None,
+                    options: NewtonOptions | None = None) -> np.ndarray:
+    """yd with the algebraic entries replaced by their time derivatives, by a forward
+    difference of consistent states (differential values advanced along yd).
+
+    The mixed solves give yd only for differential unknowns; without the algebraic rates
+    the integrator's first predictor treats every algebraic variable as constant, and a
+    tight atol then forces needlessly tiny first steps after a start or an event.
+    """
+    algebraic = ~system.differential
+    if not algebraic.any():
+        return yd
+    dt = 1e-6 * max(1.0, abs(t)) if dt is None else dt
+    try:
+        y1, _ = solve_consistent(system, t + dt, np.where(system.differential, y + dt * yd, y), yd, options)
+    except SolverError:
+        return yd  # not worth failing for: the integrator copes with zero slopes, only slower
+    return np.where(algebraic, (y1 - y) / dt, yd)
+
+
 def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
          stats: NewtonStats | None = None, max_mode_passes: int = 10):
     """Steady state with frozen inventories held; returns (y, yd)."""
@@ -121,6 +141,6 @@ def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
         g = system.event_values(t, y, yd)
         fired = [k for k in np.flatnonzero(g > 0.0) if system.layout.event_owner[k][0] >= 0]
         if not fired:
-            return y, yd
+            return y, algebraic_rates(system, t, y, yd, options=options)
         y = system.apply_events(t, y, yd, fired)
     raise SolverError("trim: event-switched modes did not settle (a limiter keeps toggling)", t=t)

@@ -305,3 +305,18 @@ class Table2D(Block):
         f = ((1 - s) * (1 - r) * z[rows, i, j] + s * (1 - r) * z[rows, i + 1, j]
              + (1 - s) * r * z[rows, i, j + 1] + s * r * z[rows, i + 1, j + 1])
         v.residual("table", v["y"] - f)
+
+
+@register("product")
+class Product(Block):
+    """y = u1 * u2 (gating a signal by a mode index, scaling by a scheduled gain).
+
+    Inputs: u1, u2. Unknown: y (algebraic). Equation: y - u1 u2 = 0.
+    """
+
+    inputs = {"u1": Input("1"), "u2": Input("1")}
+    unknowns = {"y": Unknown("1", 1.0)}
+    equations = {"product": Equation("1", 1.0)}
+
+    def evaluate(self, v) -> None:
+        v.residual("product", v["y"] - v["u1"] * v["u2"])

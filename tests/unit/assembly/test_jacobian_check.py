@@ -153,6 +153,7 @@ CASES: dict[str, str] = {
     "pi": PI,
     "lag": controls_net("f: {type: lag, u: {from: nodes.mass.T}, tau: 2 s, gain: 1.5, init: {y: 400}}"),
     "gain": controls_net("k: {type: gain, u: {from: elements.loss.Q_dot}, gain: 3, offset: 1}"),
+    "product": controls_net("x: {type: product, u1: {from: nodes.mass.T}, u2: {from: elements.loss.Q_dot}}"),
     "sum": controls_net("""
 k: {type: gain, u: {from: nodes.mass.T}, gain: 2}
 s: {type: sum, u1: {from: nodes.mass.T}, u2: {from: controls.k.y}, u3: inputs.ref, w1: 2, w2: -0.5}

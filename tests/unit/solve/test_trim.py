@@ -50,8 +50,10 @@ def test_frozen_gas_vessel_keeps_its_state_and_its_drift_is_solved():
     dT = (V / (R * T) * yd[i_p] + m) * R * T * T / (p * V)
     assert yd[i_T] == pytest.approx(dT, rel=1e-7)
     assert yd[i_T] < 0  # adiabatic expansion cools the gas
-    # algebraic unknowns carry no derivative
-    assert np.all(yd[~sim.system.differential] == 0.0)
+    # algebraic unknowns carry their rates: the choked flow m = K p / sqrt(T) falls as
+    # dm/dt = m (dp/dt / p - dT/dt / (2 T)) (a forward difference: first order in its step)
+    i_m = sim.layout.variables["elements.throat.m_dot"].index
+    assert yd[i_m] == pytest.approx(m * (yd[i_p] / p - yd[i_T] / (2.0 * T)), rel=1e-4)
     r = sim.system.residual(0.0, y, yd)
     assert np.max(np.abs(r / sim.system.residual_scale)) < 1e-8
 
@@ -61,7 +63,10 @@ def test_consistent_initialisation_at_the_trimmed_point_gives_the_same_drift():
     y, yd = sim.trim()
     y2, yd2 = solve_consistent(sim.system, 0.0, y, np.zeros_like(yd))
     np.testing.assert_allclose(y2, y, rtol=1e-9)
-    np.testing.assert_allclose(yd2, yd, rtol=1e-7, atol=1e-9)
+    diff = sim.system.differential  # the mixed solve gives the states' derivatives only
+    np.testing.assert_allclose(yd2[diff], yd[diff], rtol=1e-7, atol=1e-9)
+    y3, yd3 = sim.system.consistent_init(0.0, y)  # ... and the system adds the algebraic rates
+    np.testing.assert_allclose(yd3, yd, rtol=1e-6, atol=1e-9)
 
 
 THERMAL_CHAIN = """

@@ -1,0 +1,286 @@
+"""What a recording holds besides the samples: the default viewer layout (blueprint),
+run metadata (recording properties), monitor limit series and the mode colouring
+of the network graph. Everything here is built once per run from the network and
+the list of recorded variables; nothing runs per step.
+
+    bp = build_blueprint(network, variables)      # rrb.Blueprint, saved as the .rrd's default
+    rec = start_recording("out.rrd", network, names, units, vertices, edges, t_end=10.0)
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import rerun.blueprint as rrb
+
+from hitecc.model.domains import DOMAINS
+from hitecc.record.recorder import EVENTS_ENTITY, NETWORK_ENTITY, entity_path
+
+DOMAIN_TITLES = {"liquid": "Liquid / fuel", "gas": "Gas", "thermal": "Thermal", "rotational": "Rotational",
+                 "mechanical": "Mechanical", "other": "Other"}
+DOMAIN_ORDER = ("liquid", "gas", "thermal", "rotational", "mechanical", "other")
+LIMIT_COLOUR = (220, 30, 30)
+
+# Graph vertex colours by mode state (RGB).
+MODE_NORMAL = (120, 144, 176)  # grey-blue: free / normal
+MODE_OFF = (150, 150, 150)  # grey: off / unstarted
+MODE_SATURATED = (255, 150, 0)  # orange: saturated high / low
+MODE_STOP = (220, 30, 30)  # red: at a stop
+MODE_UNKNOWN = (170, 90, 200)  # violet: a mode name with no known meaning
+_OFF_NAMES = {"off", "unstarted", "stopped", "idle", "standby", "inactive", "disabled", "shutdown"}
+_NORMAL_NAMES = {"free", "normal", "on", "run", "running", "active", "nominal", "open", "closed", "auto"}
+_SEVERITY = {MODE_NORMAL: 0, MODE_OFF: 1, MODE_UNKNOWN: 2, MODE_SATURATED: 3, MODE_STOP: 4}
+
+
+# -- variables -> domains ------------------------------------------------------
+def _components(network) -> dict[str, object]:
+    return {spec.path: spec for spec in network.components()}
+
+
+def owner(variable: str, components: dict[str, object]):
+    """The component (node, element, control spec) a variable path belongs to, or None."""
+    parts = variable.split(".")
+    for k in range(len(parts) - 1, 1, -1):  # longest prefix first: component names may contain dots
+        spec = components.get(".".join(parts[:k]))
+        if spec is not None:
+            return spec
+    return None
+
+
+def _port_domains(spec, node_domains: dict[str, str]) -> list[str]:
+    domains = [node_domains.get(node) for node in spec.ports.values()]
+    if not domains:  # nothing connected: the class may still declare its ports
+        try:
+            from hitecc.model import registry
+
+            domains = [p.domain for p in registry.lookup("element", spec.type_name).ports.values()]
+        except Exception:  # an unregistered type is no reason to fail a recording
+            domains = []
+    return list(dict.fromkeys(d for d in domains if d))
+
+
+def variable_domain(variable: str, network, components: dict | None = None,
+                    node_domains: dict[str, str] | None = None) -> str:
+    """Domain of a recorded variable: its node's domain, its element's port domain(s); elements
+    without ports are "mechanical"; controls/inputs/modes/monitors are their own kind; else "other"."""
+    head = variable.split(".", 1)[0]
+    if head in ("controls", "inputs", "modes", "monitors"):
+        return head
+    components = _components(network) if components is None else components
+    if node_domains is None:
+        node_domains = {n.name: n.domain for n in network.nodes}
+    spec = owner(variable, components)
+    if spec is None:
+        return "other"
+    if spec.kind == "node":
+        return spec.domain if spec.domain in DOMAINS else "other"
+    if spec.kind != "element":
+        return "other"
+    domains = _port_domains(spec, node_domains)
+    if not domains:
+        return "mechanical"
+    if len(domains) > 1:  # a multi-domain element: the domain whose variables carry this name
+        leaf = variable.rsplit(".", 1)[-1]
+        for d in domains:
+            dom = DOMAINS.get(d)
+            if dom is not None and leaf in dom.across_names() + dom.through_names():
+                return d
+    return domains[0] if domains[0] in DOMAINS else "other"
+
+
+def domains_of(network, variables: list[str]) -> dict[str, str]:
+    """Variable path -> domain (see `variable_domain`), for every variable."""
+    components = _components(network)
+    node_domains = {n.name: n.domain for n in network.nodes}
+    return {v: variable_domain(v, network, components, node_domains) for v in variables}
+
+
+# -- monitors ------------------------------------------------------------------
+def limit_variable(monitor: str, bound: str) -> str:
+    """Path of a monitor's limit series: ``monitors.<name>.limit_max`` (bound "max" or "min")."""
+    return f"monitors.{monitor}.limit_{bound}"
+
+
+def monitor_limits(network, units: dict[str, str] | None = None) -> list[tuple[str, float, str, str]]:
+    """(limit series path, value, unit, monitored variable) for each monitor bound."""
+    units = units or {}
+    out = []
+    for m in network.monitors:
+        for bound in ("max", "min"):
+            value = getattr(m, bound)
+            if value is not None:
+                out.append((limit_variable(m.name, bound), float(value), units.get(m.variable, ""), m.variable))
+    return out
+
+
+# -- blueprint -----------------------------------------------------------------
+def build_blueprint(network, variables: list[str]) -> rrb.Blueprint:
+    """Default viewer layout: the network graph, one time-series view per domain with variables,
+    one for control signals, one for inputs and modes, one per monitor (value and limits), events."""
+    domains = domains_of(network, variables)
+    groups: dict[str, list[str]] = {}
+    for var in variables:
+        groups.setdefault(domains[var], []).append(entity_path(var))
+    series = [rrb.TimeSeriesView(origin="/", contents=groups[d], name=DOMAIN_TITLES.get(d, d))
+              for d in DOMAIN_ORDER if d in groups]
+    if "controls" in groups:
+        series.append(rrb.TimeSeriesView(origin="/controls", name="Controls"))
+    inputs = groups.get("inputs", []) + groups.get("modes", [])
+    if inputs:
+        series.append(rrb.TimeSeriesView(origin="/", contents=inputs, name="Inputs & modes"))
+    recorded = set(variables)
+    monitor_views = []
+    for m in network.monitors:
+        contents = [entity_path(m.variable)] if m.variable in recorded else []
+        contents += [entity_path(limit_variable(m.name, b)) for b in ("max", "min") if getattr(m, b) is not None]
+        monitor_views.append(rrb.TimeSeriesView(origin="/", contents=contents, name=f"Monitor {m.name}"))
+    left = rrb.Vertical(rrb.GraphView(origin=NETWORK_ENTITY, name="Network"),
+                        rrb.TextLogView(origin=EVENTS_ENTITY, name="Events"), row_shares=[3, 2])
+    columns = [left]
+    if series:
+        columns.append(rrb.Grid(*series, grid_columns=2 if len(series) > 3 else 1, name="Signals"))
+    if monitor_views:
+        columns.append(rrb.Vertical(*monitor_views, name="Monitors") if len(monitor_views) <= 3
+                       else rrb.Tabs(*monitor_views, name="Monitors"))
+    shares = [2, 3, 2][: len(columns)]
+    return rrb.Blueprint(rrb.Horizontal(*columns, column_shares=shares), rrb.TimePanel(state="expanded"),
+                         collapse_panels=False)
+
+
+# -- run metadata ----------------------------------------------------------------
+def file_sha256(path: str | Path) -> str | None:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+def run_properties(network, t_end: float | None = None) -> dict:
+    """Recording properties: flat values go to ``/__properties/run``; dict values become their own
+    property (``/__properties/solver``, ``/__properties/monitors``)."""
+    import hitecc
+
+    s = network.solver
+    run = {"network": str(network.file), "network_name": network.name, "hitecc_version": hitecc.__version__}
+    digest = file_sha256(network.file)
+    if digest is not None:
+        run["network_sha256"] = digest
+        run["network_file_resolved"] = str(Path(network.file).resolve())
+    solver = {"rtol": float(s.rtol), "atol": float(s.atol), "dt_min": float(s.dt_min), "dt_max": float(s.dt_max),
+              "t_end": float(s.t_end if t_end is None else t_end), "max_order": int(s.max_order)}
+    if s.output_interval is not None:
+        solver["output_interval"] = float(s.output_interval)
+    props = {**run, "solver": solver}
+    if network.monitors:
+        props["monitors"] = {m.name: m.variable for m in network.monitors}
+    return props
+
+
+# -- graph colours by mode ---------------------------------------------------------
+def mode_colour(name: str, index: int = 0) -> tuple[int, int, int]:
+    """Colour of a mode state by its name (free/normal, off/unstarted, saturated, at a stop)."""
+    n = name.strip().lower()
+    if n in _OFF_NAMES:
+        return MODE_OFF
+    if n in _NORMAL_NAMES:
+        return MODE_NORMAL
+    if n.startswith("at_") or "stop" in n or n in ("stall", "stalled", "locked", "blocked"):
+        return MODE_STOP
+    if any(w in n for w in ("sat", "high", "low", "max", "min", "limit", "clamp")):
+        return MODE_SATURATED
+    return MODE_NORMAL if index == 0 else MODE_UNKNOWN
+
+
+def mode_names(unit: str) -> list[str]:
+    """Mode names from a mode variable's unit, ``"index: free, high, low"`` -> ``["free", "high", "low"]``."""
+    if ":" not in unit:
+        return []
+    return [s.strip() for s in unit.split(":", 1)[1].split(",") if s.strip()]
+
+
+@dataclass
+class ModeColouring:
+    """Per-row graph vertex colours from the recorded mode indices of switched components."""
+
+    vertex_ids: list[str]
+    base: np.ndarray  # (n_vertices, 3) uint8: colour of a vertex no mode speaks for
+    variables: list[str]  # mode variables, in column order
+    targets: list[np.ndarray] = field(default_factory=list)  # vertex indices each variable colours
+    palettes: list[np.ndarray] = field(default_factory=list)  # (n_modes, 3) uint8
+    severities: list[np.ndarray] = field(default_factory=list)  # (n_modes,) the worst state wins
+
+    def colours(self, modes: np.ndarray) -> np.ndarray:
+        """(n_rows, n_vertices, 3) uint8 colours for (n_rows, n_variables) mode indices (NaN: base)."""
+        modes = np.atleast_2d(np.asarray(modes, dtype=np.float64))
+        rows = modes.shape[0]
+        out = np.broadcast_to(self.base, (rows, *self.base.shape)).copy()
+        worst = np.full((rows, len(self.vertex_ids)), -1)
+        for j, (targets, palette, severity) in enumerate(zip(self.targets, self.palettes, self.severities,
+                                                              strict=True)):
+            col = modes[:, j]
+            ok = np.isfinite(col)
+            idx = np.clip(np.where(ok, np.rint(col), 0).astype(int), 0, len(palette) - 1)
+            sev = np.where(ok, severity[idx], -1)
+            for v in targets:
+                take = sev > worst[:, v]
+                out[take, v] = palette[idx[take]]
+                worst[take, v] = sev[take]
+        return out
+
+
+def mode_colouring(network, variables: list[str], units: dict[str, str], vertices: list[tuple[str, str, str]],
+                   base_colours: dict[str, tuple[int, int, int]] | None = None) -> ModeColouring | None:
+    """Colouring of the graph vertices (id, label, kind) by the ``<path>.mode`` variables among
+    `variables`: an element or node with modes takes its own; a control colours the vertices whose
+    inputs it actuates. None when no vertex has a recorded mode."""
+    from hitecc.record.recorder import _ELEMENT_COLOUR, _NODE_COLOUR
+
+    base_colours = base_colours or {"node": _NODE_COLOUR, "element": _ELEMENT_COLOUR}
+    ids = [v[0] for v in vertices]
+    position = {vid: k for k, vid in enumerate(ids)}
+    actuated: dict[str, list[int]] = {}  # control path -> vertex indices it drives
+    for spec in network.nodes + network.elements:
+        for ref in spec.inputs.values():
+            if ref.kind == "variable" and ref.name.startswith("controls.") and spec.path in position:
+                ctl = ref.name.rsplit(".", 1)[0]
+                actuated.setdefault(ctl, []).append(position[spec.path])
+    colouring = ModeColouring(ids, np.array([base_colours.get(v[2], (128, 128, 128)) for v in vertices],
+                                            dtype=np.uint8).reshape(-1, 3), [])
+    for var in variables:
+        if not var.endswith(".mode"):
+            continue
+        path = var[: -len(".mode")]
+        targets = [position[path]] if path in position else actuated.get(path, [])
+        names = mode_names(units.get(var, ""))
+        if not targets or not names:
+            continue
+        palette = [mode_colour(n, k) for k, n in enumerate(names)]
+        colouring.variables.append(var)
+        colouring.targets.append(np.array(sorted(set(targets)), dtype=int))
+        colouring.palettes.append(np.array(palette, dtype=np.uint8))
+        colouring.severities.append(np.array([_SEVERITY[c] for c in palette], dtype=int))
+    return colouring if colouring.variables else None
+
+
+# -- one call for the simulation ---------------------------------------------------
+def start_recording(path, network, variables: list[str], units: dict[str, str], vertices, edges, *,
+                    t_end: float | None = None, recording_name: str | None = None, **recorder_options):
+    """Open a Recorder with the default blueprint and run properties, log the graph (mode colours)
+    and the monitor limit series."""
+    from hitecc.record.recorder import Recorder
+
+    recorder = Recorder(path, variables, units, recording_name=recording_name,
+                        properties=run_properties(network, t_end), blueprint=build_blueprint(network, variables),
+                        **recorder_options)
+    try:
+        recorder.log_graph(vertices, edges, colouring=mode_colouring(network, variables, units, vertices))
+        for var, value, unit, watched in monitor_limits(network, units):
+            bound = var.rsplit("_", 1)[-1]
+            recorder.add_constant(var, value, unit, label=f"{watched} {bound} {value:g}", colour=LIMIT_COLOUR)
+    except BaseException:
+        recorder.close()
+        raise
+    return recorder
