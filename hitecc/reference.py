@@ -20,7 +20,16 @@ from hitecc.model.domains import DOMAINS
 from hitecc.schema import bounds_text
 
 DEFAULT_PATH = "docs/reference.md"
-KINDS = ("node", "element", "control")
+INTROS = {
+    "node": ["A node's model follows from its entry: `storage:` gives the domain's storage model, `boundary:` "
+             "its boundary model, neither a junction; `model:` names one explicitly. Node parameters go at "
+             "the node's top level or under `storage:`.", ""],
+    "element": ["Every port must be connected to a node of the port's domain (optional ports may be left out).", ""],
+    "control": ["Control blocks are dimension-agnostic: a unit of \"any\" means the block works on the SI "
+                "magnitude of whatever it is given (`setpoint: 4.5 bar` is 450000). A block is written under "
+                "`controls:` or as a `control:` annotation on the node or element whose actuated input it writes.",
+                ""],
+}
 
 
 def _fmt(x) -> str:
@@ -56,15 +65,6 @@ def _bounds(decl) -> str:
     return bounds_text(decl) or "-"
 
 
-def _scalar(value) -> str:
-    """A declared value that may be a callable (computed from parameters): never its repr."""
-    if value is None:
-        return "-"
-    if callable(value):
-        return "(computed)"
-    return _fmt(value)
-
-
 def anchor(name: str) -> str:
     """GitHub's heading anchor for a heading `name` written in backticks."""
     return "".join(c for c in name.lower() if c.isalnum() or c in "-_ ").replace(" ", "-")
@@ -85,6 +85,10 @@ def docstring(cls) -> tuple[str, str]:
 
 def type_section(kind: str, cls: type[Component]) -> list[str]:
     summary, rest = docstring(cls)
+
+    def unit(u: str) -> str:  # control blocks are dimension-agnostic
+        return "any" if kind == "control" and u in ("", "1") else _unit(u)
+
     lines = [f"#### `{cls.type_name}`", "", summary, ""]
     if rest:
         lines += ["```text", rest, "```", ""]
@@ -113,7 +117,7 @@ def type_section(kind: str, cls: type[Component]) -> list[str]:
         for name, d in cls.params.items():
             default = "required" if d.default is None else _code(_fmt(d.default))
             kind_text = "list of numbers" if d.vector else ""
-            rows.append([_code(name), "-" if d.choices else _unit(d.unit), default, _bounds(d),
+            rows.append([_code(name), "-" if d.choices else unit(d.unit), default, _bounds(d),
                          "; ".join(x for x in (d.doc, kind_text) if x),
                          ", ".join(_code(c) for c in d.choices) if d.choices else "-"])
         lines += _table(["name", "SI unit", "default", "bounds", "description", "choices"], rows)
@@ -121,21 +125,21 @@ def type_section(kind: str, cls: type[Component]) -> list[str]:
         lines += ["Inputs (a constant, `inputs.<name>`, `modes.<name>`, `{from: <variable path>}` or an inline "
                   "schedule):", ""]
         lines += _table(["name", "SI unit", "default", "bounds", "description"],
-                        [[_code(n), _unit(d.unit), "required" if d.default is None else _code(_fmt(d.default)),
+                        [[_code(n), unit(d.unit), "required" if d.default is None else _code(_fmt(d.default)),
                           _bounds(d), d.doc] for n, d in cls.inputs.items()])
     if cls.unknowns:
         lines += ["Unknowns:", ""]
         lines += _table(["name", "unit", "differential", "trim default", "description"],
-                        [[_code(n), _unit(d.unit), "yes" if d.differential else "no",
+                        [[_code(n), unit(d.unit), "yes" if d.differential else "no",
                           d.trim if d.differential else "-", d.doc] for n, d in cls.unknowns.items()])
     if cls.equations:
         lines += ["Equations:", ""]
         lines += _table(["name", "unit", "description"],
-                        [[_code(n), _unit(d.unit), d.doc] for n, d in cls.equations.items()])
+                        [[_code(n), unit(d.unit), d.doc] for n, d in cls.equations.items()])
     if cls.outputs:
         lines += ["Outputs:", ""]
         lines += _table(["name", "unit", "description"],
-                        [[_code(n), _unit(d.unit), d.doc] for n, d in cls.outputs.items()])
+                        [[_code(n), unit(d.unit), d.doc] for n, d in cls.outputs.items()])
     if len(cls.modes) > 1 or cls.events:
         lines += ["Modes: " + ", ".join(_code(m) for m in cls.modes) + f" (initial `{cls.modes[0]}`)", ""]
     if cls.events:
@@ -198,7 +202,7 @@ def reference_markdown() -> str:
     current_top = None
     for kind, top, sub, types in groups:
         if top != current_top:
-            lines += [f"## {top}", ""]
+            lines += [f"## {top}", "", *INTROS.get(kind, [])]
             current_top = top
         lines += [f"### {sub}", ""]
         for _name, cls in types:
