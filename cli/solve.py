@@ -20,6 +20,9 @@ def add_parser(sub) -> None:
                        help="override a value, e.g. elements.pipe1.length=3m (repeatable)")
     solve.add_argument("--rrd", default=None, help="Rerun recording (default results/<network>.rrd)")
     solve.add_argument("--json", default=None, help="JSON summary file, '-' for stdout")
+    solve.add_argument("--csv", default=None, metavar="FILE",
+                       help="CSV table: one column per variable, SI unit in the header ('nodes.tank.T [K]')")
+    solve.add_argument("--parquet", default=None, metavar="FILE", help="the same table as Parquet")
     solve.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     solve.add_argument("--strict", action="store_true", help="exit 4 if a monitor limit is exceeded")
     solve.set_defaults(handler=run)
@@ -50,6 +53,11 @@ def run(args) -> int:
     rrd = args.rrd or str(Path("results") / f"{Path(args.network).stem}.rrd")
     result = sim.run(steady=args.steady, t_end=t_end, rrd=rrd, progress=not args.quiet)
     summary = summary_of(result, rrd)
+    csv, parquet = getattr(args, "csv", None), getattr(args, "parquet", None)
+    if csv or parquet:  # also after a failure: the table holds what was computed
+        from hitecc.record.export import export_result
+
+        export_result(result, csv=csv, parquet=parquet)
     if args.json:
         from hitecc.record.summary import write_summary
 

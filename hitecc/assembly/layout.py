@@ -185,14 +185,18 @@ class Layout:
 
     def _index_node_rows(self) -> None:
         """node_rows[domain]: (nodes x k) residual rows of each node's own equations (-1 padded)."""
+        def balance(g):
+            names = g.cls.balance_equations
+            return [rows for name, rows in g.eq_rows.items() if names is None or name in names]
+
         width = {d: 0 for d in DOMAINS}
         for g in self.groups:
             if g.kind == "node":
-                width[g.domain] = max(width[g.domain], len(g.eq_rows))
+                width[g.domain] = max(width[g.domain], len(balance(g)))
         self.node_rows = {d: np.full((self.domain_sizes[d], width[d]), -1, dtype=int) for d in DOMAINS}
         for g in self.groups:
             if g.kind == "node":
-                for k, rows in enumerate(g.eq_rows.values()):
+                for k, rows in enumerate(balance(g)):
                     self.node_rows[g.domain][g.domain_nodes, k] = rows
 
     def _bind_ports(self, group: Group) -> None:

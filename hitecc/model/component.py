@@ -40,6 +40,9 @@ class Component:
 
     # node models: YAML `boundary:` keys -> input names
     boundary_keys: ClassVar[dict[str, str]] = {}
+    # node models: the equations that sum port flows (None: all of them). A boundary's
+    # equations fix its state and see no flow, so elements on it do not couple through it.
+    balance_equations: ClassVar[tuple[str, ...] | None] = None
     # node models: quantities carried by the flow (unknown -> its balance equation), which a
     # trim may hold while it finds the flows first
     carried: ClassVar[dict[str, str]] = {}

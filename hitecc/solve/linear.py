@@ -1,12 +1,39 @@
 """Sparse linear solves behind one small interface.
 
-`factorize(matrix)` returns an object with `.solve(rhs)`. The rest of the
-engine only ever calls this, so the backend (scipy SuperLU today; KLU or
-dense LAPACK for small systems later) can change in one place.
+`factorize(matrix)` returns an object with `.solve(rhs)`; it raises
+numpy.linalg.LinAlgError if the matrix is singular and DomainError if an
+entry is not finite. The rest of the engine only ever calls this, so the
+backend can change in one place. Backends (docs/linear-solvers.md has the
+measurements behind the choice):
+
+- "dense": LAPACK getrf/getrs (scipy.linalg.lu_factor), up to DENSE_LIMIT unknowns;
+  also rejects numerically singular matrices (pivot ratio below 1e-14).
+- "klu": SuiteSparse KLU through the optional package kvxopt, used above
+  DENSE_LIMIT when kvxopt is importable. Its symbolic analysis (BTF + AMD
+  ordering) depends on the sparsity pattern only, so it is done once per
+  pattern and every later factorisation with that pattern is numeric only.
+- "superlu": scipy's SuperLU (splu, COLAMD ordering), the fallback without kvxopt.
+  The column ordering is likewise kept per pattern.
+
+`LinearSolver` keeps the analysis of one pattern: `solver.refactor(matrix)`
+factorises new values (a new analysis only if the pattern changed) and
+returns a `Factorization`. `factorize()` goes through a small cache of
+solvers keyed by pattern, so repeated calls with the same pattern (the BDF
+iteration matrix when only c changed) skip the analysis too. Every returned
+`Factorization` stays valid after later refactorisations.
+
+`IterationMatrix(jy, jyd).at(c)` builds Jy + Jyd / c on one fixed pattern
+(scipy's `+` drops entries that cancel to exactly zero, so the pattern of
+the plain sum can change from one Jacobian to the next).
+
+The environment variable HITECC_LINEAR_SOLVER (dense, klu or superlu) forces
+one backend for every size, for comparisons.
 """
 
 from __future__ import annotations
 
+import os
+import threading
 import warnings
 
 import numpy as np
@@ -16,44 +43,298 @@ import scipy.sparse.linalg as spla
 
 from hitecc.errors import DomainError
 
-# Below this size a dense LU beats SuperLU's bookkeeping.
+try:  # optional: SuiteSparse KLU (pip install kvxopt)
+    import kvxopt
+    import kvxopt.klu
+except ImportError:  # pragma: no cover - depends on the environment
+    kvxopt = None
+
+# Up to this size a dense LU is as fast as the sparse ones (see docs/linear-solvers.md) and it also
+# catches numerically singular matrices.
 DENSE_LIMIT = 60
+# Solvers (patterns) kept by factorize(); the engine uses one or two patterns at a time.
+CACHE_SIZE = 4
+ENV_VAR = "HITECC_LINEAR_SOLVER"
+BACKENDS = ("dense", "klu", "superlu")
+
+
+def available_backends() -> tuple[str, ...]:
+    """The backends that can run here ("klu" needs kvxopt)."""
+    return tuple(b for b in BACKENDS if b != "klu" or kvxopt is not None)
+
+
+def default_backend(n: int) -> str:
+    """The backend factorize() uses for an n x n matrix (HITECC_LINEAR_SOLVER overrides it)."""
+    forced = os.environ.get(ENV_VAR, "").strip().lower()
+    if forced:
+        if forced not in available_backends():
+            raise ValueError(f"{ENV_VAR}={forced!r}: expected one of {', '.join(available_backends())}")
+        return forced
+    if n <= DENSE_LIMIT:
+        return "dense"
+    return "klu" if kvxopt is not None else "superlu"
+
+
+def _canonical_csc(matrix) -> sp.csc_matrix:
+    """CSC with sorted row indices and no duplicates (a copy only if the input is not already so)."""
+    csc = matrix if isinstance(matrix, sp.csc_matrix) else sp.csc_matrix(matrix)
+    if csc.shape[0] != csc.shape[1]:
+        raise ValueError(f"matrix must be square, got shape {csc.shape}")
+    if not csc.has_canonical_format:
+        csc = csc.copy()
+        csc.sum_duplicates()
+    if not np.all(np.isfinite(csc.data)):
+        raise DomainError("non-finite entry in the Jacobian")
+    return csc
 
 
 class Factorization:
     """An LU factorisation of one matrix; `solve` may be called many times."""
 
-    def __init__(self, matrix: sp.spmatrix):
-        self.shape = matrix.shape
-        n = matrix.shape[0]
-        if n <= DENSE_LIMIT:
-            dense = matrix.toarray()
-            if not np.all(np.isfinite(dense)):
-                raise DomainError("non-finite entry in the Jacobian")
-            with warnings.catch_warnings():  # singularity is checked below and reported by name
-                warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
-                self._dense = scipy.linalg.lu_factor(dense, check_finite=False)
-            self._lu = None
-            # lu_factor does not raise on singular matrices: check the pivots.
-            piv = np.abs(np.diag(self._dense[0]))
-            if n and (piv.min() <= 1e-300 or piv.min() < 1e-14 * piv.max()):
-                raise np.linalg.LinAlgError("singular matrix")
-        else:
-            csc = sp.csc_matrix(matrix)
-            if not np.all(np.isfinite(csc.data)):
-                raise DomainError("non-finite entry in the Jacobian")
-            try:
-                self._lu = spla.splu(csc, permc_spec="COLAMD")
-            except RuntimeError as exc:  # "Factor is exactly singular"
-                raise np.linalg.LinAlgError(str(exc)) from exc
-            self._dense = None
+    backend = ""
+
+    def __init__(self, shape):
+        self.shape = shape
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        if self._dense is not None:
-            return scipy.linalg.lu_solve(self._dense, rhs, check_finite=False)
-        return self._lu.solve(rhs)
+        raise NotImplementedError
+
+
+class _Empty(Factorization):
+    backend = "empty"
+
+    def solve(self, rhs):
+        return np.array(rhs, dtype=float)
+
+
+class _Dense(Factorization):
+    backend = "dense"
+
+    def __init__(self, csc: sp.csc_matrix):
+        super().__init__(csc.shape)
+        with warnings.catch_warnings():  # singularity is checked below and reported by name
+            warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+            self._lu = scipy.linalg.lu_factor(csc.toarray(), check_finite=False)
+        # lu_factor does not raise on singular matrices: check the pivots.
+        piv = np.abs(np.diag(self._lu[0]))
+        if piv.min() <= 1e-300 or piv.min() < 1e-14 * piv.max():
+            raise np.linalg.LinAlgError("singular matrix")
+
+    def solve(self, rhs):
+        return scipy.linalg.lu_solve(self._lu, rhs, check_finite=False)
+
+
+class _SuperLU(Factorization):
+    """splu of A[:, q] with the natural ordering, q the COLAMD order of the pattern; x = y[perm_c]."""
+
+    backend = "superlu"
+
+    def __init__(self, lu, perm_c):
+        super().__init__(lu.shape)
+        self._lu = lu
+        self._perm_c = perm_c
+
+    def solve(self, rhs):
+        y = self._lu.solve(np.asarray(rhs, dtype=float))
+        return y if self._perm_c is None else y[self._perm_c]
+
+
+class _KLU(Factorization):
+    backend = "klu"
+
+    def __init__(self, kmat, symbolic, numeric, shape):
+        super().__init__(shape)
+        self._kmat, self._symbolic, self._numeric = kmat, symbolic, numeric
+
+    def solve(self, rhs):
+        rhs = np.asarray(rhs, dtype=float)
+        b = kvxopt.matrix(rhs.reshape(rhs.shape[0], -1))
+        # klu.solve reads only the size and type of the matrix argument, never its values.
+        kvxopt.klu.solve(self._kmat, self._symbolic, self._numeric, b)
+        return np.array(b).reshape(rhs.shape)
+
+
+def _splu(csc: sp.csc_matrix, permc_spec: str):
+    try:
+        return spla.splu(csc, permc_spec=permc_spec)
+    except RuntimeError as exc:  # "Factor is exactly singular"
+        raise np.linalg.LinAlgError(str(exc)) from exc
+
+
+class LinearSolver:
+    """Factorises matrices of one sparsity pattern, keeping the pattern's analysis between them.
+
+        solver = LinearSolver()
+        lu = solver.refactor(M)        # analysis + numeric factorisation
+        lu = solver.refactor(M_new)    # same pattern: numeric factorisation only
+        x = lu.solve(b)                # or solver.solve(b): the latest factorisation
+
+    A matrix with another pattern (or size) is accepted and starts a new analysis. `backend`
+    fixes the backend; by default it follows `default_backend(n)`. Counters: `analyses`,
+    `factorisations`.
+    """
+
+    def __init__(self, matrix=None, backend: str | None = None):
+        if backend is not None and backend not in available_backends():
+            raise ValueError(f"backend {backend!r} not available; have {', '.join(available_backends())}")
+        self.requested_backend = backend
+        self.backend = None
+        self._indptr = self._indices = None
+        self._shape = None
+        self._analysis = None
+        self.analyses = 0
+        self.factorisations = 0
+        self.factorization: Factorization | None = None
+        if matrix is not None:
+            self.refactor(matrix)
+
+    def same_pattern(self, csc: sp.csc_matrix) -> bool:
+        """True if `csc` (canonical CSC) has the pattern whose analysis this solver holds."""
+        return (self._shape == csc.shape and self._indices is not None and len(self._indices) == csc.nnz
+                and np.array_equal(self._indptr, csc.indptr) and np.array_equal(self._indices, csc.indices))
+
+    def refactor(self, matrix) -> Factorization:
+        """LU-factorise `matrix`; raises LinAlgError if singular, DomainError if an entry is not finite."""
+        csc = _canonical_csc(matrix)
+        self.factorization = None
+        n = csc.shape[0]
+        backend = self.requested_backend or default_backend(n)
+        if n == 0:
+            self.factorization = _Empty(csc.shape)
+            return self.factorization
+        if backend != self.backend or not self.same_pattern(csc):
+            self._analyse(csc, backend)
+        f = self._numeric(csc)
+        self.factorisations += 1
+        self.factorization = f
+        return f
+
+    factorize = refactor
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Solve with the latest factorisation."""
+        if self.factorization is None:
+            raise RuntimeError("LinearSolver.solve before a successful refactor()")
+        return self.factorization.solve(rhs)
+
+    # -- backends ----------------------------------------------------------------------------------
+
+    def _analyse(self, csc: sp.csc_matrix, backend: str) -> None:
+        self.backend = self._shape = self._indptr = self._indices = self._analysis = None
+        analysis = None
+        if backend == "klu":
+            n = csc.shape[0]
+            cols = np.repeat(np.arange(n), np.diff(csc.indptr))
+            # kvxopt keeps the triplets in canonical CSC order, so later values map one to one.
+            kmat = kvxopt.spmatrix(csc.data, csc.indices, cols, csc.shape)
+            analysis = (kmat, kvxopt.klu.symbolic(kmat))
+        # superlu: the column order comes with the first numeric factorisation (see _numeric).
+        self.backend = backend
+        self._shape = csc.shape
+        self._indptr = csc.indptr.copy()
+        self._indices = csc.indices.copy()
+        self._analysis = analysis
+        self.analyses += 1
+
+    def _numeric(self, csc: sp.csc_matrix) -> Factorization:
+        if self.backend == "dense":
+            return _Dense(csc)
+        if self.backend == "klu":
+            kmat, symbolic = self._analysis
+            kmat.V = kvxopt.matrix(csc.data)
+            try:
+                numeric = kvxopt.klu.numeric(kmat, symbolic)
+            except ArithmeticError as exc:  # KLU_SINGULAR: a zero pivot
+                raise np.linalg.LinAlgError(str(exc)) from exc
+            return _KLU(kmat, symbolic, numeric, csc.shape)
+        # superlu
+        if self._analysis is None:
+            lu = _splu(csc, "COLAMD")
+            perm_c = lu.perm_c.copy()
+            # Entry map of A[:, q] (q = inverse of perm_c) for the later factorisations.
+            order = np.argsort(perm_c)
+            probe = sp.csc_matrix((np.arange(1, csc.nnz + 1, dtype=float), csc.indices, csc.indptr), shape=csc.shape)
+            permuted = probe[:, order]
+            self._analysis = (perm_c, permuted.indices.copy(), permuted.indptr.copy(),
+                              permuted.data.astype(np.intp) - 1)
+            return _SuperLU(lu, None)
+        perm_c, indices, indptr, take = self._analysis
+        permuted = sp.csc_matrix((csc.data[take], indices.copy(), indptr.copy()), shape=csc.shape)
+        return _SuperLU(_splu(permuted, "NATURAL"), perm_c)
+
+
+_cache: list[LinearSolver] = []
+_cache_lock = threading.Lock()
 
 
 def factorize(matrix: sp.spmatrix) -> Factorization:
-    """LU-factorise a square sparse matrix; raises numpy.linalg.LinAlgError if singular."""
-    return Factorization(matrix)
+    """LU-factorise a square sparse matrix; raises numpy.linalg.LinAlgError if singular.
+
+    Reuses the analysis of an earlier matrix with the same pattern (see the module docstring).
+    """
+    csc = _canonical_csc(matrix)
+    backend = default_backend(csc.shape[0])
+    with _cache_lock:
+        for i, solver in enumerate(_cache):
+            if solver.backend == backend and solver.same_pattern(csc):
+                _cache.append(_cache.pop(i))  # most recently used last
+                break
+        else:
+            solver = LinearSolver()
+            _cache.append(solver)
+            del _cache[:-CACHE_SIZE]
+        return solver.refactor(csc)
+
+
+def clear_cache() -> None:
+    """Forget the patterns factorize() has seen (tests; memory)."""
+    with _cache_lock:
+        _cache.clear()
+
+
+class IterationMatrix:
+    """M(c) = Jy + Jyd / c for many c, always on the same pattern: the union of both, zeros kept.
+
+    scipy's sparse `+` drops entries that sum to exactly zero, so the pattern of the plain sum can
+    change with the values; this one does not, so a LinearSolver keeps its analysis. The values
+    are those of `(jy + jyd * (1.0 / c))` bit for bit.
+    """
+
+    def __init__(self, jy, jyd):
+        jy, jyd = _canonical_pattern(jy), _canonical_pattern(jyd)
+        if jy.shape != jyd.shape:
+            raise ValueError(f"Jy {jy.shape} and Jyd {jyd.shape} differ in shape")
+        self.shape = jy.shape
+        m, n = jy.shape
+        key_y = _keys(jy)
+        key_d = _keys(jyd)
+        keys = np.union1d(key_y, key_d)  # sorted: column-major, rows ascending = canonical CSC
+        cols = keys // m
+        index = np.int32 if max(len(keys), m, n) < 2**31 else np.int64
+        self.indices = (keys - cols * m).astype(index)
+        self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=n)))).astype(index)
+        self._vy = np.zeros(len(keys))
+        self._vy[np.searchsorted(keys, key_y)] = jy.data
+        self._vd = np.zeros(len(keys))
+        self._vd[np.searchsorted(keys, key_d)] = jyd.data
+
+    @property
+    def nnz(self) -> int:
+        return len(self.indices)
+
+    def at(self, c: float) -> sp.csc_matrix:
+        data = self._vy + self._vd * (1.0 / c)
+        return sp.csc_matrix((data, self.indices.copy(), self.indptr.copy()), shape=self.shape)
+
+
+def _canonical_pattern(matrix) -> sp.csc_matrix:
+    csc = sp.csc_matrix(matrix)
+    if not csc.has_canonical_format:
+        csc = csc.copy()
+        csc.sum_duplicates()
+    return csc
+
+
+def _keys(csc: sp.csc_matrix) -> np.ndarray:
+    cols = np.repeat(np.arange(csc.shape[1], dtype=np.int64), np.diff(csc.indptr))
+    return cols * csc.shape[0] + csc.indices.astype(np.int64)

@@ -121,12 +121,15 @@ def algebraic_rates(system, t: float, y: np.ndarray, yd: np.ndarray, dt: float |
     algebraic = ~system.differential
     if not algebraic.any():
         return yd
-    dt = 1e-6 * max(1.0, abs(t)) if dt is None else dt
+    dt = 1e-5 * max(1.0, abs(t)) if dt is None else dt
+    # both ends to a tight tolerance: the difference quotient divides Newton's error by dt
+    tight = NewtonOptions(tol=1e-13, max_iter=(options or NewtonOptions()).max_iter)
     try:
-        y1, _ = solve_consistent(system, t + dt, np.where(system.differential, y + dt * yd, y), yd, options)
+        y0, _ = solve_consistent(system, t, y, yd, tight)
+        y1, _ = solve_consistent(system, t + dt, np.where(system.differential, y + dt * yd, y), yd, tight)
     except SolverError:
         return yd  # not worth failing for: the integrator copes with zero slopes, only slower
-    return np.where(algebraic, (y1 - y) / dt, yd)
+    return np.where(algebraic, (y1 - y0) / dt, yd)
 
 
 def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,

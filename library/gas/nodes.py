@@ -77,6 +77,7 @@ class GasBoundary(_GasNode):
     boundary_keys = {"p": "p_set", "T": "T_set"}
     actuated = "p_set"
     carried = {"T": "T_fixed"}
+    balance_equations = ()
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}
     equations = {"p_fixed": Equation("Pa", 1e5), "T_fixed": Equation("K", 300.0)}
 

@@ -128,6 +128,7 @@ class LiquidBoundary(_LiquidNode):
     boundary_keys = {"p": "p_set", "T": "T_set"}
     actuated = "p_set"
     carried = {"h": "h_fixed"}
+    balance_equations = ()
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}
     equations = {"p_fixed": Equation("Pa", 1e5), "h_fixed": Equation("J/kg", 1e5)}
     outputs = _liquid_outputs()

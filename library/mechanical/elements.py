@@ -121,6 +121,7 @@ class ShaftSpeed(_ShaftNode):
 
     inputs = {"omega_set": Input("rad/s")}
     boundary_keys = {"omega": "omega_set"}
+    balance_equations = ()
     unknowns = {"omega": Unknown("rad/s", 100.0)}
     equations = {"omega_fixed": Equation("rad/s", 100.0)}
 

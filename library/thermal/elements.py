@@ -52,6 +52,7 @@ class ThermalBoundary(_ThermalNode):
     inputs = {"T_set": Input("K", bounds=(0.0, None), doc="boundary temperature")}
     boundary_keys = {"T": "T_set"}
     actuated = "T_set"
+    balance_equations = ()
     unknowns = {"T": Unknown("K", 300.0)}
     equations = {"T_fixed": Equation("K", 300.0)}
 

@@ -44,6 +44,6 @@ def test_mode_switch_is_located_and_the_network_runs_on_in_the_new_mode():
     t = result.times
     after = t > t_star + 1e-9
     assert np.all(result["modes.power"][after] == 0) and np.all(result["modes.power"][t < t_star] == 1)
-    assert np.all(result["elements.heater.Q_dot"][after] == 0.0)
+    assert np.max(np.abs(result["elements.heater.Q_dot"][after])) < 1e-9  # interpolated outputs: ~0
     expected = TA + (T_SWITCH - TA) * np.exp(-(t[after] - t_star) * G / C)
     assert np.max(np.abs(result["nodes.mass.T"][after] - expected)) < 1e-5

@@ -50,9 +50,15 @@ def test_trim_drift_of_the_frozen_tank(networks_dir, liquid_loop):
     dh_dt = ref["shaft_power"] / (TANK_VOLUME * (ref["rho_t"] - k_ph))
     assert drift["nodes.tank.h"] == pytest.approx(dh_dt, rel=1e-8)
     assert drift["nodes.tank.p"] == pytest.approx(k_ph * dh_dt, rel=1e-8)
-    for name in names:
-        if not name.startswith("nodes.tank."):
-            assert drift[name] == 0.0, name
+    # the algebraic unknowns follow the tank: their rates are the derivative of the independent
+    # steady solution along the tank's drift (central difference of two root solves)
+    dt = 1e-3
+    dp_dt = k_ph * dh_dt
+    h_t = liquid_loop.h_from_T(300.0)
+    hi = liquid_loop.solve(2e5 + dp_dt * dt, h_t + dh_dt * dt, 1.0)
+    lo = liquid_loop.solve(2e5 - dp_dt * dt, h_t - dh_dt * dt, 1.0)
+    for name, key in (("nodes.n1.p", "p1"), ("nodes.n2.p", "p2"), ("nodes.n3.p", "p3"), ("elements.pump.m_dot", "m")):
+        assert drift[name] == pytest.approx((hi[key] - lo[key]) / (2 * dt), rel=1e-3, abs=1e-9), name
 
 
 def tank_rhs(liquid_loop, water):
