@@ -78,7 +78,7 @@ def main() -> None:
     families = {
         "pipe_chain": [(synthetic.pipe_chain, n, 3 * n) for n in (33, 333, 3333, 33333)],
         "pipe_tree": [(synthetic.pipe_tree, d, 3 * 2 ** (d + 1)) for d in (5, 8, 11, 14)],
-        "pipe_grid": [(lambda k: synthetic.pipe_grid(k, k), k, 6 * k * k) for k in (6, 18, 58, 183)],
+        "pipe_grid": [(lambda k: synthetic.pipe_grid(k, k), k, 6 * k * k) for k in (6, 18, 58, 129)],
         "thermal_chain": [(synthetic.thermal_chain, n, n) for n in (100, 1000, 10000, 100000)],
     }
     results = {}
@@ -91,15 +91,16 @@ def main() -> None:
                 row = measure(gen(size), Path(tmp), transient=approx_unknowns <= args.transient_max)
                 row["size"] = size
                 results[family].append(row)
-                print(f"{family} {size}: {row['unknowns']} unknowns", file=sys.stderr)
+                print(json.dumps({"family": family, **row}), file=sys.stderr, flush=True)  # survives a crash
+    exponents = {}
     for family, rows in results.items():
-        if len(rows) >= 2:
-            n = np.array([r["unknowns"] for r in rows], dtype=float)
-            t = np.array([r["newton_iteration_s"] for r in rows])
-            sel = n >= 1e3
-            if sel.sum() >= 2:
-                results[family + "_exponent"] = float(np.polyfit(np.log(n[sel]), np.log(t[sel]), 1)[0])
-    print(json.dumps({"benchmark": "scaling", "date": time.strftime("%Y-%m-%d"), "results": results}, indent=2))
+        n = np.array([r["unknowns"] for r in rows], dtype=float)
+        t = np.array([r["newton_iteration_s"] for r in rows])
+        sel = n >= 1e3
+        if sel.sum() >= 2:  # growth of one Newton iteration's cost from 1e3 unknowns up
+            exponents[family] = float(np.polyfit(np.log(n[sel]), np.log(t[sel]), 1)[0])
+    print(json.dumps({"benchmark": "scaling", "date": time.strftime("%Y-%m-%d"), "results": results,
+                      "newton_iteration_exponent": exponents}, indent=2))
 
 
 if __name__ == "__main__":
