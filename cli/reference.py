@@ -11,7 +11,8 @@ import difflib
 import sys
 from pathlib import Path
 
-from hitecc.cli.exit_codes import EXIT_INPUT, EXIT_OK
+from hitecc.cli.exit_codes import EXIT_OK
+from hitecc.cli.output import write_text_output
 
 ORDER = 50
 EXIT_STALE = 1
@@ -47,13 +48,4 @@ def run(args) -> int:
               f"`hitecc reference --output {path}`", file=sys.stderr)
         print("\n".join(shown), file=sys.stderr)
         return EXIT_STALE
-    if args.output is None or args.output == "-":
-        sys.stdout.write(text)
-        return EXIT_OK
-    try:
-        Path(args.output).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        print(f"{args.output}: error: cannot write the reference: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_INPUT
-    print(f"wrote {args.output}")
-    return EXIT_OK
+    return write_text_output(text, args.output, "reference")

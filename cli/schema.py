@@ -10,10 +10,7 @@ network files, e.g. with the YAML language server:
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-from hitecc.cli.exit_codes import EXIT_INPUT, EXIT_OK
+from hitecc.cli.output import write_text_output
 
 ORDER = 40
 
@@ -30,13 +27,4 @@ def run(args) -> int:
     from hitecc.schema import schema_text
 
     text = schema_text(args.draft)
-    if args.output is None or args.output == "-":
-        sys.stdout.write(text)
-        return EXIT_OK
-    try:
-        Path(args.output).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        print(f"{args.output}: error: cannot write the schema: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_INPUT
-    print(f"wrote {args.output} ({len(text)} bytes)")
-    return EXIT_OK
+    return write_text_output(text, args.output, "schema")
