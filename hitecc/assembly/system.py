@@ -205,3 +205,13 @@ class System:
         order = np.argsort(-scaled)[:count]
         return [WorstResidual(self.layout.equation_owner[i], self.layout.equation_name[i], float(r[i]),
                               float(self.residual_scale[i])) for i in order]
+
+    def values(self, ctx: EvalContext) -> dict[str, float]:
+        """Every unknown and every output of one evaluation, by variable path."""
+        out = {name: float(ctx.y[i]) for i, name in enumerate(self.layout.unknown_names)}
+        for path, ref in self.layout.variables.items():
+            if ref.kind == "output":
+                arr = ctx.outputs.get(ref.gid, {}).get(ref.name)
+                if arr is not None:
+                    out[path] = float(arr[ref.instance])
+        return out
