@@ -143,6 +143,14 @@ class Simulation:
         self.monitor_values = [self.layout.variables[m.variable] for m in network.monitors]
         self.load_s = load_s + (time.perf_counter() - start)
         self.newton_stats = NewtonStats()
+        # discrete state at load time, restored at the start of every run
+        self._initial_modes = (self.layout.mode_state.copy(), [g.mode.copy() for g in self.layout.groups])
+
+    def reset_modes(self) -> None:
+        """Back to the modes the network starts in (runs and trims switch them)."""
+        self.layout.mode_state[:] = self._initial_modes[0]
+        for group, modes in zip(self.layout.groups, self._initial_modes[1], strict=True):
+            group.mode[:] = modes
 
     @classmethod
     def from_file(cls, path: str | Path, overrides: list[str] | None = None) -> Simulation:
@@ -174,6 +182,7 @@ class Simulation:
         from hitecc.record.blueprint import start_recording
         from hitecc.record.progress import Progress
 
+        self.reset_modes()
         solver = self.network.solver
         t_end = solver.t_end if t_end is None else t_end
         transient = solver.transient and not steady and t_end > 0

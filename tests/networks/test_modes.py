@@ -47,3 +47,11 @@ def test_mode_switch_is_located_and_the_network_runs_on_in_the_new_mode():
     assert np.max(np.abs(result["elements.heater.Q_dot"][after])) < 1e-9  # interpolated outputs: ~0
     expected = TA + (T_SWITCH - TA) * np.exp(-(t[after] - t_star) * G / C)
     assert np.max(np.abs(result["nodes.mass.T"][after] - expected)) < 1e-5
+
+
+def test_a_second_run_starts_from_the_initial_modes():
+    sim = Simulation.from_file(NETWORK)
+    first = sim.run()
+    second = sim.run()  # the first run left the mode `off`
+    assert first.events == second.events
+    assert np.array_equal(first.data, second.data)
