@@ -12,7 +12,9 @@ def churchill_f_re(re: np.ndarray, rel_roughness: np.ndarray) -> np.ndarray:
     f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12), A = [-2.457 ln((7/Re)^0.9 + 0.27 e/D)]^16,
     B = (37530/Re)^16; multiplied through by Re so Re -> 0 gives 64.
     """
-    re = np.maximum(np.abs(re), 1e-12)
+    # Below Re = 1e-3 the law is 64 to machine precision; clipping there keeps the powers out of
+    # the subnormal range, where numpy's pow is several times slower (the zero-flow first guess).
+    re = np.maximum(np.abs(re), 1e-3)
     a = (-2.457 * np.log((7.0 / re) ** 0.9 + 0.27 * rel_roughness)) ** 16
     b = (37530.0 / re) ** 16
     with np.errstate(over="ignore"):
