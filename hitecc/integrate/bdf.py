@@ -43,7 +43,7 @@ import numpy as np
 
 from hitecc.errors import DomainError, SolverError
 from hitecc.integrate.dense import BdfDense
-from hitecc.solve.linear import factorize
+from hitecc.solve.linear import IterationMatrix, LinearSolver
 
 MAX_ORDER = 5
 NEWTON_MAXITER = 4
@@ -117,6 +117,9 @@ class BDFStepper:
         # residual that small lets Newton stop without a further correction.
         self.residual_tol = max(self.newton_tol * self.atol, 100 * EPS)
         self.Jy = self.Jyd = None
+        # one pattern for the whole run: the linear solver's symbolic analysis is done once
+        self.linear = LinearSolver()
+        self.M = None
         self.LU = None
         self.lu_c = None
         self.last_residual = None  # last finite residual of the current step, for failure reports
@@ -172,6 +175,10 @@ class BDFStepper:
             self.stats.jacobians += 1
             try:
                 self.Jy, self.Jyd = self.problem.jacobians(*args)
+                if self.M is None:
+                    self.M = IterationMatrix(self.Jy, self.Jyd)
+                else:
+                    self.M.update(self.Jy, self.Jyd)
                 return
             except DomainError as exc:
                 err = exc
@@ -184,7 +191,7 @@ class BDFStepper:
         self.stats.factorisations += 1
         self.lu_c = c
         try:
-            self.LU = factorize((self.Jy + self.Jyd * (1.0 / c)).tocsc())
+            self.LU = self.linear.refactor(self.M.at(c))
             return True
         except (np.linalg.LinAlgError, DomainError) as exc:
             self.LU = None

@@ -12,8 +12,10 @@ measurements behind the choice):
   DENSE_LIMIT when kvxopt is importable. Its symbolic analysis (BTF + AMD
   ordering) depends on the sparsity pattern only, so it is done once per
   pattern and every later factorisation with that pattern is numeric only.
-- "superlu": scipy's SuperLU (splu, COLAMD ordering), the fallback without kvxopt.
-  The column ordering is likewise kept per pattern.
+  Each solve adds one step of iterative refinement when needed (KLU_REFINE).
+- "superlu": scipy's SuperLU (splu, COLAMD ordering), the fallback without kvxopt,
+  exactly as before (scipy cannot keep an analysis between matrices; reusing
+  the column order through a pre-permuted matrix was measured and gained nothing).
 
 `LinearSolver` keeps the analysis of one pattern: `solver.refactor(matrix)`
 factorises new values (a new analysis only if the pattern changed) and
@@ -49,9 +51,16 @@ try:  # optional: SuiteSparse KLU (pip install kvxopt)
 except ImportError:  # pragma: no cover - depends on the environment
     kvxopt = None
 
-# Up to this size a dense LU is as fast as the sparse ones (see docs/linear-solvers.md) and it also
-# catches numerically singular matrices.
+# Up to this size the dense LU: KLU would save a few tens of microseconds per factorisation (see
+# docs/linear-solvers.md), but only the dense LU also catches numerically singular matrices.
 DENSE_LIMIT = 60
+# Iterative-refinement steps per KLU solve. KLU pivots with a threshold (0.001, diagonal preferred) and
+# scales rows; on our badly scaled pipe matrices that leaves residuals 5-200x SuperLU's, which shows
+# in weakly determined unknowns (trimmed junction enthalpies: 5e-8 relative error instead of 1e-10).
+# One step (a product with the matrix and a second solve) brings them to SuperLU's level or better;
+# it is skipped when the componentwise backward error is already below KLU_BERR (thermal networks).
+KLU_REFINE = 1
+KLU_BERR = 4 * np.finfo(float).eps
 # Solvers (patterns) kept by factorize(); the engine uses one or two patterns at a time.
 CACHE_SIZE = 4
 ENV_VAR = "HITECC_LINEAR_SOLVER"
@@ -83,7 +92,7 @@ def _canonical_csc(matrix) -> sp.csc_matrix:
     if not csc.has_canonical_format:
         csc = csc.copy()
         csc.sum_duplicates()
-    if not np.all(np.isfinite(csc.data)):
+    if not np.isfinite(csc.data).all():
         raise DomainError("non-finite entry in the Jacobian")
     return csc
 
@@ -125,40 +134,46 @@ class _Dense(Factorization):
 
 
 class _SuperLU(Factorization):
-    """splu of A[:, q] with the natural ordering, q the COLAMD order of the pattern; x = y[perm_c]."""
-
     backend = "superlu"
 
-    def __init__(self, lu, perm_c):
-        super().__init__(lu.shape)
-        self._lu = lu
-        self._perm_c = perm_c
+    def __init__(self, csc: sp.csc_matrix):
+        super().__init__(csc.shape)
+        try:
+            self._lu = spla.splu(csc, permc_spec="COLAMD")
+        except RuntimeError as exc:  # "Factor is exactly singular"
+            raise np.linalg.LinAlgError(str(exc)) from exc
 
     def solve(self, rhs):
-        y = self._lu.solve(np.asarray(rhs, dtype=float))
-        return y if self._perm_c is None else y[self._perm_c]
+        return self._lu.solve(np.asarray(rhs, dtype=float))
 
 
 class _KLU(Factorization):
+    """KLU factors plus the matrix itself, for iterative refinement (KLU_REFINE, KLU_BERR)."""
+
     backend = "klu"
 
-    def __init__(self, kmat, symbolic, numeric, shape):
-        super().__init__(shape)
+    def __init__(self, kmat, symbolic, numeric, matrix: sp.csc_matrix):
+        super().__init__(matrix.shape)
         self._kmat, self._symbolic, self._numeric = kmat, symbolic, numeric
+        self._matrix = matrix
+        self._abs = sp.csc_matrix((np.abs(matrix.data), matrix.indices, matrix.indptr), shape=matrix.shape)
 
-    def solve(self, rhs):
-        rhs = np.asarray(rhs, dtype=float)
+    def _solve(self, rhs: np.ndarray) -> np.ndarray:
         b = kvxopt.matrix(rhs.reshape(rhs.shape[0], -1))
         # klu.solve reads only the size and type of the matrix argument, never its values.
         kvxopt.klu.solve(self._kmat, self._symbolic, self._numeric, b)
         return np.array(b).reshape(rhs.shape)
 
-
-def _splu(csc: sp.csc_matrix, permc_spec: str):
-    try:
-        return spla.splu(csc, permc_spec=permc_spec)
-    except RuntimeError as exc:  # "Factor is exactly singular"
-        raise np.linalg.LinAlgError(str(exc)) from exc
+    def solve(self, rhs):
+        rhs = np.asarray(rhs, dtype=float)
+        x = self._solve(rhs)
+        for _ in range(KLU_REFINE):
+            r = rhs - self._matrix @ x
+            # Componentwise backward error |r_i| / (|A| |x| + |b|)_i small enough: done (as LAPACK's xGERFS).
+            if np.all(np.abs(r) <= KLU_BERR * (self._abs @ np.abs(x) + np.abs(rhs))):
+                break
+            x += self._solve(r)
+        return x
 
 
 class LinearSolver:
@@ -179,8 +194,7 @@ class LinearSolver:
             raise ValueError(f"backend {backend!r} not available; have {', '.join(available_backends())}")
         self.requested_backend = backend
         self.backend = None
-        self._indptr = self._indices = None
-        self._shape = None
+        self._pattern = None  # (shape, indptr, indices) of the analysed matrix
         self._analysis = None
         self.analyses = 0
         self.factorisations = 0
@@ -190,8 +204,7 @@ class LinearSolver:
 
     def same_pattern(self, csc: sp.csc_matrix) -> bool:
         """True if `csc` (canonical CSC) has the pattern whose analysis this solver holds."""
-        return (self._shape == csc.shape and self._indices is not None and len(self._indices) == csc.nnz
-                and np.array_equal(self._indptr, csc.indptr) and np.array_equal(self._indices, csc.indices))
+        return self._pattern is not None and _same_pattern(self._pattern, csc)
 
     def refactor(self, matrix) -> Factorization:
         """LU-factorise `matrix`; raises LinAlgError if singular, DomainError if an entry is not finite."""
@@ -220,7 +233,7 @@ class LinearSolver:
     # -- backends ----------------------------------------------------------------------------------
 
     def _analyse(self, csc: sp.csc_matrix, backend: str) -> None:
-        self.backend = self._shape = self._indptr = self._indices = self._analysis = None
+        self.backend = self._pattern = self._analysis = None
         analysis = None
         if backend == "klu":
             n = csc.shape[0]
@@ -228,11 +241,8 @@ class LinearSolver:
             # kvxopt keeps the triplets in canonical CSC order, so later values map one to one.
             kmat = kvxopt.spmatrix(csc.data, csc.indices, cols, csc.shape)
             analysis = (kmat, kvxopt.klu.symbolic(kmat))
-        # superlu: the column order comes with the first numeric factorisation (see _numeric).
         self.backend = backend
-        self._shape = csc.shape
-        self._indptr = csc.indptr.copy()
-        self._indices = csc.indices.copy()
+        self._pattern = (csc.shape, csc.indptr.copy(), csc.indices.copy())
         self._analysis = analysis
         self.analyses += 1
 
@@ -246,21 +256,10 @@ class LinearSolver:
                 numeric = kvxopt.klu.numeric(kmat, symbolic)
             except ArithmeticError as exc:  # KLU_SINGULAR: a zero pivot
                 raise np.linalg.LinAlgError(str(exc)) from exc
-            return _KLU(kmat, symbolic, numeric, csc.shape)
-        # superlu
-        if self._analysis is None:
-            lu = _splu(csc, "COLAMD")
-            perm_c = lu.perm_c.copy()
-            # Entry map of A[:, q] (q = inverse of perm_c) for the later factorisations.
-            order = np.argsort(perm_c)
-            probe = sp.csc_matrix((np.arange(1, csc.nnz + 1, dtype=float), csc.indices, csc.indptr), shape=csc.shape)
-            permuted = probe[:, order]
-            self._analysis = (perm_c, permuted.indices.copy(), permuted.indptr.copy(),
-                              permuted.data.astype(np.intp) - 1)
-            return _SuperLU(lu, None)
-        perm_c, indices, indptr, take = self._analysis
-        permuted = sp.csc_matrix((csc.data[take], indices.copy(), indptr.copy()), shape=csc.shape)
-        return _SuperLU(_splu(permuted, "NATURAL"), perm_c)
+            shape, indptr, indices = self._pattern  # ours, never modified: share them
+            matrix = sp.csc_matrix((csc.data.copy(), indices, indptr), shape=shape)
+            return _KLU(kmat, symbolic, numeric, matrix)
+        return _SuperLU(csc)
 
 
 _cache: list[LinearSolver] = []
@@ -297,26 +296,45 @@ class IterationMatrix:
 
     scipy's sparse `+` drops entries that sum to exactly zero, so the pattern of the plain sum can
     change with the values; this one does not, so a LinearSolver keeps its analysis. The values
-    are those of `(jy + jyd * (1.0 / c))` bit for bit.
+    are those of `(jy + jyd * (1.0 / c))` bit for bit. `update(jy, jyd)` takes new Jacobians;
+    with the same input patterns (the finite-difference templates never change) it only copies
+    values.
     """
 
     def __init__(self, jy, jyd):
+        self._inputs = None
+        self.update(jy, jyd)
+
+    def update(self, jy, jyd) -> bool:
+        """New (Jy, Jyd); True if their patterns were those of the last call (values copied only)."""
         jy, jyd = _canonical_pattern(jy), _canonical_pattern(jyd)
         if jy.shape != jyd.shape:
             raise ValueError(f"Jy {jy.shape} and Jyd {jyd.shape} differ in shape")
+        if self._inputs is not None and _same_pattern(self._inputs[0], jy) and _same_pattern(self._inputs[1], jyd):
+            self._vy[self._pos_y] = jy.data
+            self._vd[self._pos_d] = jyd.data
+            return True
         self.shape = jy.shape
         m, n = jy.shape
         key_y = _keys(jy)
         key_d = _keys(jyd)
-        keys = np.union1d(key_y, key_d)  # sorted: column-major, rows ascending = canonical CSC
+        # Sorted union (column-major, rows ascending = canonical CSC). Both are sorted already, so a
+        # stable sort (timsort: merges the two runs) is linear; np.union1d hashes and is ~10x slower.
+        keys = np.concatenate((key_y, key_d))
+        keys.sort(kind="stable")
+        keys = keys[np.concatenate(([True], keys[1:] != keys[:-1]))] if len(keys) else keys
         cols = keys // m
         index = np.int32 if max(len(keys), m, n) < 2**31 else np.int64
         self.indices = (keys - cols * m).astype(index)
         self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=n)))).astype(index)
+        self._pos_y = np.searchsorted(keys, key_y)
+        self._pos_d = np.searchsorted(keys, key_d)
         self._vy = np.zeros(len(keys))
-        self._vy[np.searchsorted(keys, key_y)] = jy.data
+        self._vy[self._pos_y] = jy.data
         self._vd = np.zeros(len(keys))
-        self._vd[np.searchsorted(keys, key_d)] = jyd.data
+        self._vd[self._pos_d] = jyd.data
+        self._inputs = tuple((x.shape, x.indptr.copy(), x.indices.copy()) for x in (jy, jyd))
+        return False
 
     @property
     def nnz(self) -> int:
@@ -333,6 +351,12 @@ def _canonical_pattern(matrix) -> sp.csc_matrix:
         csc = csc.copy()
         csc.sum_duplicates()
     return csc
+
+
+def _same_pattern(pattern, csc: sp.csc_matrix) -> bool:
+    shape, indptr, indices = pattern
+    return (shape == csc.shape and len(indices) == len(csc.indices) and bool((indptr == csc.indptr).all())
+            and bool((indices == csc.indices).all()))
 
 
 def _keys(csc: sp.csc_matrix) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 Run:  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python tests/bench/bench_linear.py \
           [--max 100000] [--families pipe_chain,pipe_grid] [--cache /tmp/hitecc-linear-cache] [--out linear.json]
+      python tests/bench/bench_linear.py --merge run1.json run2.json --tables   # best of runs, Markdown
 
 For each synthetic family (tests/bench/synthetic.py) and size, the network is built from
 YAML, trimmed, and (Jy, Jyd) taken at the trimmed point; M = Jy + Jyd / c with c = 1e-3 on
@@ -13,7 +14,8 @@ Per method: factor_s (everything from a scipy CSC matrix to a usable factorisati
 including format conversion and ordering), refactor_s (same pattern, new values, reusing
 whatever the method can keep), solve_s (one right-hand side), and for the solutions of
 M x = b and M2 x2 = b (b seeded normal) the relative residual |M x - b| / |b| and the
-componentwise backward error max_i |r_i| / (|M| |x| + |b|)_i. Times are the best of
+componentwise backward error max_i |r_i| / (|M| |x| + |b|)_i, and the forward error
+|x - x_true| / |x_true| of M x = M x_true (x_true seeded normal). Times are the best of
 repeated runs. A method whose single run took longer than --slow-limit seconds is timed
 once and skipped at the larger sizes of that family, and so is one that failed (e.g. ran
 out of the --memory-gb address space: SuperLU's MMD orderings can fill in catastrophically).
@@ -232,15 +234,16 @@ def _quality(A, x, b) -> tuple[float, float]:
     return rel, cw
 
 
-def measure_method(m: Method, A, A2, b, slow_limit: float) -> dict:
+def measure_method(m: Method, A, A2, b, x_true, slow_limit: float) -> dict:
     t_factor, h = _timed(lambda: m.factor(A))
-    if t_factor > slow_limit:  # too slow to repeat (or to try larger)
-        x = m.solve(h, b)
-        rel, cw = _quality(A, x, b)
-        return {"factor_s": t_factor, "residual": rel, "backward_error": cw, "slow": True}
-    out = {"factor_s": _best(lambda: m.factor(A), t_factor)}
+    out = {"factor_s": t_factor}
     x = m.solve(h, b)
     out["residual"], out["backward_error"] = _quality(A, x, b)
+    out["forward_error"] = float(np.linalg.norm(m.solve(h, A @ x_true) - x_true) / np.linalg.norm(x_true))
+    if t_factor > slow_limit:  # too slow to repeat (or to try larger)
+        out["slow"] = True
+        return out
+    out["factor_s"] = _best(lambda: m.factor(A), t_factor)
     t_re, h2 = _timed(lambda: m.refactor(h, A2))
     state = {"h": h2}
 
@@ -285,6 +288,7 @@ def measure_case(jy, jyd, ms, skip: dict, slow_limit: float) -> dict:
     rng = np.random.default_rng(12345)
     A2.data *= 1.0 + 0.01 * rng.uniform(-1.0, 1.0, A2.nnz)
     b = rng.standard_normal(A.shape[0])
+    x_true = rng.standard_normal(A.shape[0])
     n = A.shape[0]
     row = {"unknowns": n, "nonzeros": int(A.nnz), "explicit_zeros": int(np.sum(A.data == 0)),
            "nonzeros_jy_plus_jyd": int((jy + jyd * (1.0 / C1)).nnz), "methods": {}}
@@ -295,7 +299,7 @@ def measure_case(jy, jyd, ms, skip: dict, slow_limit: float) -> dict:
             row["methods"][m.name] = {"skipped": skip[m.name]}
             continue
         try:
-            res = measure_method(m, A, A2, b, slow_limit)
+            res = measure_method(m, A, A2, b, x_true, slow_limit)
         except Exception as exc:  # report, do not abort the benchmark
             res = {"error": f"{type(exc).__name__}: {exc}"}
         if res.get("slow"):
@@ -309,12 +313,16 @@ def measure_case(jy, jyd, ms, skip: dict, slow_limit: float) -> dict:
 
 
 def fastest(results: dict, key: str) -> dict:
-    """Per family and size class: the method with the smallest `key` (time) among those with a sane residual."""
+    """Per family and size class: the fastest method (smallest `key`) among those with a forward error below 1e-6.
+
+    (The forward error, not the residual: on the badly scaled pipe matrices a correct solution can leave a
+    relative residual near 1e-6.)
+    """
     out = {}
     for family, rows in results.items():
         for row in rows:
             cands = {name: r[key] for name, r in row["methods"].items()
-                     if key in r and r.get("refactor_residual", r.get("residual", 1.0)) < 1e-6
+                     if key in r and r.get("forward_error", r.get("residual", 1.0)) < 1e-6
                      and not name.startswith("hitecc_")}
             if cands:
                 best = min(cands, key=cands.get)
@@ -336,6 +344,67 @@ def machine() -> dict:
             "kvxopt": getattr(kvxopt, "__version__", None) if kvxopt else None}
 
 
+def merge(reports: list[dict]) -> dict:
+    """Best (smallest) time per method and size over several runs of this benchmark."""
+    out = json.loads(json.dumps(reports[0]))
+    for other in reports[1:]:
+        for family, rows in other["results"].items():
+            mine = {r["size"]: r for r in out["results"].get(family, [])}
+            for row in rows:
+                if row["size"] not in mine:
+                    out["results"].setdefault(family, []).append(row)
+                    continue
+                for name, res in row["methods"].items():
+                    base = mine[row["size"]]["methods"].setdefault(name, res)
+                    for key, value in res.items():
+                        if key.endswith("_s") and isinstance(value, float):
+                            base[key] = min(base.get(key, value), value)
+    out["runs"] = len(reports)
+    out["dates"] = sorted({r["date"] for r in reports})
+    out["fastest_refactor"] = fastest(out["results"], "refactor_s")
+    out["fastest_factor"] = fastest(out["results"], "factor_s")
+    return out
+
+
+def _fmt_time(value) -> str:
+    if value is None:
+        return "-"
+    return f"{value * 1e3:.3g}"
+
+
+def tables(report: dict) -> str:
+    """Markdown: one table per quantity, a row per family and size, a column per method."""
+    names = []
+    for rows in report["results"].values():
+        for row in rows:
+            names += [n for n in row["methods"] if n not in names]
+    lines = []
+    for key, title in (("refactor_s", "refactorisation, same pattern (ms)"), ("factor_s", "first factorisation (ms)"),
+                       ("solve_s", "solve (ms)"), ("refactor_residual", "relative residual after refactorisation"),
+                       ("forward_error", "forward error")):
+        lines += [f"#### {title}", "", "| family | n | " + " | ".join(names) + " |",
+                  "|---|---:|" + "---:|" * len(names)]
+        for family, rows in report["results"].items():
+            for row in rows:
+                cells = []
+                for name in names:
+                    res = row["methods"].get(name)
+                    if res is None:
+                        cells.append("")
+                    elif "skipped" in res or "error" in res:
+                        cells.append("skip")
+                    elif key.endswith("_s"):
+                        v = res.get(key)
+                        slow = v is None and res.get("slow")
+                        cells.append(f"({_fmt_time(res['factor_s'])})" if slow else _fmt_time(v))
+                    else:
+                        v = res.get(key, res.get("residual") if key == "refactor_residual" else None)
+                        cells.append("-" if v is None else f"{v:.0e}")
+                lines.append(f"| {family} | {row['unknowns']} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--max", type=int, default=100_000, help="skip size classes above this many unknowns")
@@ -346,7 +415,16 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--memory-gb", type=float, default=8.0,
                         help="address-space limit: a method needing more fails here (instead of the OOM killer)")
+    parser.add_argument("--merge", nargs="+", type=Path, help="merge earlier JSON outputs (best time of each)")
+    parser.add_argument("--tables", action="store_true", help="print Markdown tables instead of JSON")
     args = parser.parse_args()
+    if args.merge:
+        report = merge([json.loads(f.read_text()) for f in args.merge])
+        text = tables(report) if args.tables else json.dumps(report, indent=1)
+        if args.out:
+            args.out.write_text(json.dumps(report, indent=1))
+        print(text)
+        return
     limit = int(args.memory_gb * 2**30)
     resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
     import hitecc.units
@@ -372,9 +450,9 @@ def main() -> None:
     report = {"benchmark": "linear", "date": time.strftime("%Y-%m-%d"), "machine": machine(),
               "c": [C1, C2], "results": results,
               "fastest_refactor": fastest(results, "refactor_s"), "fastest_factor": fastest(results, "factor_s")}
-    text = json.dumps(report, indent=1)
+    text = tables(report) if args.tables else json.dumps(report, indent=1)
     if args.out:
-        args.out.write_text(text)
+        args.out.write_text(json.dumps(report, indent=1))
     print(text)
 
 
