@@ -41,6 +41,7 @@ class NewtonOptions:
     max_iter: int = 50
     reuse_ratio: float = 0.25  # reuse the factorisation while ||F|| falls by at least this factor
     max_backtracks: int = 12
+    watchdog_steps: int = 3  # non-monotone full steps allowed when the line search fails
     ptc_max_iter: int = 400
 
 
@@ -101,6 +102,7 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
         return z
     lu = None
     fresh = False  # is the factorisation from the current iterate?
+    watchdog = opt.watchdog_steps
     norm = _norm(r, rs)
     for _ in range(opt.max_iter):
         stats.iterations += 1
@@ -132,7 +134,13 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
                 # A stale Jacobian may be the cause: retry with one from this iterate.
                 lu = None
                 continue
-            raise SolverError("line search failed", y=z)
+            z_new, r_new = _watchdog_step(fun, z, dz, zs, lower, upper, stats) if watchdog else (None, None)
+            if r_new is None:
+                raise SolverError("line search failed", y=z)
+            # Non-monotone step: quadratic flow laws started below their solution overshoot on the
+            # first Newton step and then converge from above, which a monotone line search forbids.
+            watchdog -= 1
+            lam, norm_new = 1.0, _norm(r_new, rs)
         step = np.max(np.abs(z_new - z) / zs, initial=0.0)
         ratio = norm_new / norm if norm > 0 else 0.0
         z, r, norm = z_new, r_new, norm_new
@@ -142,6 +150,19 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
         if ratio > opt.reuse_ratio or lam < 1.0:
             lu = None
     raise SolverError(f"no convergence in {opt.max_iter} iterations", y=z)
+
+
+def _watchdog_step(fun, z, dz, zs, lower, upper, stats, max_scaled_step: float = 1e4):
+    """The Newton step, capped to `max_scaled_step` nominal scales, if the residual is defined there."""
+    size = np.max(np.abs(dz) / zs, initial=0.0)
+    factor = min(1.0, max_scaled_step / size) if size > 0 else 1.0
+    for _ in range(8):
+        z_new = _clip(z + factor * dz, lower, upper, zs)
+        r_new = _safe_eval(fun, z_new, stats)
+        if r_new is not None:
+            return z_new, r_new
+        factor *= 0.5  # out of an element's domain: shorten until it is defined
+    return None, None
 
 
 def _ptc(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: NewtonStats):

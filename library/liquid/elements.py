@@ -34,6 +34,12 @@ def transport(v, a: str, b: str, m: np.ndarray, dh: np.ndarray | float = 0.0) ->
     v.flow(b, m_dot=-m, H_dot=-(h_up + m * dh))
 
 
+def FLOW_GUESS(params):  # noqa: N802 - a declaration constant, called by the layout
+    """Trim starts from a forward flow of 10% nominal: from zero flow, the laminar slope of the
+    friction laws makes the first Newton step orders of magnitude too large."""
+    return 0.1 * params["m_nominal"]
+
+
 NOMINAL = {"m_nominal": Param("kg/s", 1.0, (0.0, None), "nominal mass flow (scales, smoothing)",
                               strictly_positive=True)}
 
@@ -63,7 +69,7 @@ class Pipe(Component):
         "dz": Param("m", 0.0, doc="elevation rise from a to b"),
         **NOMINAL,
     }
-    unknowns = {"m_dot": Unknown("kg/s", "m_nominal")}
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"momentum": Equation("Pa", 1e5)}
     outputs = {"dp": Output("Pa", 1e5), "Re": Output("1", 1e4), "velocity": Output("m/s", 1.0)}
 
@@ -113,7 +119,7 @@ class CentrifugalPump(Component):
     }
     inputs = {"speed": Input("rad/s", doc="shaft speed")}
     actuated = "speed"
-    unknowns = {"m_dot": Unknown("kg/s", "m_nominal")}
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"head": Equation("Pa", 1e5)}
     outputs = {"head": Output("m", 10.0), "volume_flow": Output("m^3/s", 1e-3), "shaft_power": Output("W", 1e3),
                "dp": Output("Pa", 1e5)}
@@ -172,7 +178,7 @@ class ControlValve(Component):
     }
     inputs = {"position": Input("1", bounds=(0.0, 1.0), doc="valve position, 0 closed to 1 open")}
     actuated = "position"
-    unknowns = {"m_dot": Unknown("kg/s", "m_nominal")}
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"dp": Output("Pa", 1e5), "opening": Output("1", 1.0)}
 
@@ -209,7 +215,7 @@ class Orifice(Component):
                             strictly_positive=True),
         **NOMINAL,
     }
-    unknowns = {"m_dot": Unknown("kg/s", "m_nominal")}
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"dp": Output("Pa", 1e5)}
 

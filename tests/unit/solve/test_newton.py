@@ -136,8 +136,8 @@ def test_pseudo_transient_fallback_solves_what_newton_cannot():
     rs = np.full(1, 0.01)
     plain = NewtonStats()
     with pytest.raises(SolverError):  # line-searched Newton stalls at the local minimum of |F|
-        _newton(p.fun, p.jac, np.zeros(1), ONE, rs, *FREE, NewtonOptions(), plain)
-    z, stats = newton_solve(p.fun, p.jac, np.zeros(1), ONE, rs, *FREE)
+        _newton(p.fun, p.jac, np.zeros(1), ONE, rs, *FREE, NewtonOptions(watchdog_steps=0), plain)
+    z, stats = newton_solve(p.fun, p.jac, np.zeros(1), ONE, rs, *FREE, NewtonOptions(watchdog_steps=0))
     assert z[0] == pytest.approx(-1.7692923542386314, abs=1e-9)
     assert stats.iterations > plain.iterations  # Newton's iterations, then the fallback's
 
@@ -158,7 +158,7 @@ def test_failed_line_search_is_retried_once_not_until_max_iter():
         return p.jac(z)
 
     with pytest.raises(SolverError):
-        _newton(p.fun, jac, np.zeros(1), ONE, ONE, *FREE, NewtonOptions(), NewtonStats())
+        _newton(p.fun, jac, np.zeros(1), ONE, ONE, *FREE, NewtonOptions(watchdog_steps=0), NewtonStats())
     same_point = max(at.count(z) for z in set(at))
     assert same_point <= 2, f"{same_point} Jacobians evaluated at the same iterate"
 
@@ -188,3 +188,11 @@ def test_stats_add():
     a = NewtonStats(1, 2, 3, 4)
     a.add(NewtonStats(10, 20, 30, 40))
     assert (a.iterations, a.jacobians, a.factorisations, a.residual_evaluations) == (11, 22, 33, 44)
+
+
+def test_watchdog_steps_get_newton_out_of_the_cycle():
+    """Non-monotone full steps when the line search fails: the cubic's Newton cycle is left and
+    plain Newton (no pseudo-transient fallback) reaches the root."""
+    p = cubic()
+    z = _newton(p.fun, p.jac, np.zeros(1), ONE, ONE, *FREE, NewtonOptions(), NewtonStats())
+    assert z[0] == pytest.approx(-1.7692923542386314, abs=1e-9)

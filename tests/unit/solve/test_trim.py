@@ -194,3 +194,24 @@ def test_series_pipes_between_boundaries_trim(tmp_path, T_drain):
     assert m1 > 0 and m2 == pytest.approx(m1, rel=1e-10)
     assert value(sim, y, "nodes.j.h") == pytest.approx(value(sim, y, "nodes.supply.h"), rel=1e-9)
     assert 1e5 < value(sim, y, "nodes.j.p") < 4e5
+
+
+@pytest.mark.parametrize("n_pipes", [2, 5, 8])
+def test_short_high_flow_chains_trim_from_the_default_guess(tmp_path, n_pipes):
+    """4 bar across a few metres of pipe: from the default (10% nominal) flow the first Newton
+    step overshoots by orders of magnitude; the non-monotone watchdog step lets Newton converge
+    from above instead of stalling in the line search."""
+    import sys
+
+    sys.path.insert(0, str(REPO / "tests" / "bench"))
+    import synthetic
+
+    path = tmp_path / "chain.yaml"
+    path.write_text(synthetic.pipe_chain(n_pipes))
+    sim = Simulation.from_file(path)
+    y, _ = sim.trim()
+    flows = [value(sim, y, f"elements.p{i}.m_dot") for i in range(n_pipes)] + [value(sim, y, "elements.v.m_dot")]
+    assert flows[0] > 10.0  # tens of kg/s, far above the guess
+    np.testing.assert_allclose(flows, flows[0], rtol=1e-10)
+    r = sim.system.residual(0.0, y, np.zeros_like(y))
+    assert np.max(np.abs(r / sim.system.residual_scale)) < 1e-9
