@@ -198,6 +198,23 @@ class Layout:
             if g.kind == "node":
                 for k, rows in enumerate(balance(g)):
                     self.node_rows[g.domain][g.domain_nodes, k] = rows
+        # node_balance[domain][through]: the balance rows of each node that sum that through variable
+        self.node_balance = {}
+        for d, dom in DOMAINS.items():
+            per = {t: np.full((self.domain_sizes[d], max(width[d], 1)), -1, dtype=int) for t in dom.through_names()}
+            for g in self.groups:
+                if g.kind != "node" or g.domain != d:
+                    continue
+                names = g.cls.balance_equations
+                sums = g.cls.balance_sources
+                eqs = [e for e in g.eq_rows if names is None or e in names]
+                for t in dom.through_names():
+                    k = 0
+                    for e in eqs:
+                        if sums is None or t in sums.get(e, ()):
+                            per[t][g.domain_nodes, k] = g.eq_rows[e]
+                            k += 1
+            self.node_balance[d] = per
 
     def _bind_ports(self, group: Group) -> None:
         for pname, port in group.cls.ports.items():

@@ -19,43 +19,74 @@ def _stack(columns: list[np.ndarray], n: int) -> np.ndarray:
     return np.column_stack([np.broadcast_to(c, (n,)) for c in columns])
 
 
-def group_rows_cols(layout, group) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) index matrices of shape (n_instances, k); -1 marks padding."""
+def _input_cols(group) -> list[np.ndarray]:
+    cols = []
+    for slot in group.inputs.values():
+        if len(slot.var_inst):
+            c = np.full(group.n, -1, dtype=int)
+            c[slot.var_inst] = slot.var_index
+            cols.append(c)
+    return cols
+
+
+def _source_cols(layout, group, sources) -> list[np.ndarray]:
+    """Columns named by a flow_sources entry: own unknowns and "<port>.<across>" variables."""
+    cols = []
+    for name in sources:
+        if "." in name:
+            port, var = name.split(".", 1)
+            cols.append(layout.across_idx[group.port_domain[port]][var][group.port_nodes[port]])
+        else:
+            cols.append(group.unknown_idx[name])
+    return cols + _input_cols(group)
+
+
+def group_blocks(layout, group) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(rows, cols) index-matrix pairs of shape (n_instances, k) whose products are the group's
+    Jacobian entries; -1 marks padding. The first block is the group's own equations against
+    everything it sees (also used for promoted outputs)."""
     n = group.n
     cols = list(group.unknown_idx.values())
-    rows = list(group.eq_rows.values())
     for pname in group.cls.ports:
         domain = group.port_domain[pname]
         nodes = group.port_nodes[pname]
         for idx in layout.across_idx[domain].values():
             cols.append(idx[nodes])
-        node_group_rows = layout.node_rows[domain]
-        for r in node_group_rows.T:
-            rows.append(r[nodes])
-    for slot in group.inputs.values():
-        if len(slot.var_inst):
-            c = np.full(n, -1, dtype=int)
-            c[slot.var_inst] = slot.var_index
-            cols.append(c)
-    if group.kind == "node":
-        # a node's balance rows also see whatever the connected elements' flows see; those
-        # entries are added by the element groups (their rows include the node rows).
-        pass
-    return _stack(rows, n), _stack(cols, n)
+    cols += _input_cols(group)
+    all_cols = _stack(cols, n)
+    blocks = [(_stack(list(group.eq_rows.values()), n), all_cols)]
+    sources = group.cls.flow_sources
+    for pname in group.cls.ports:
+        domain = group.port_domain[pname]
+        nodes = group.port_nodes[pname]
+        if sources is None:
+            # the nodes' balance rows see whatever this element's flows see
+            blocks.append((layout.node_rows[domain][nodes], all_cols))
+            continue
+        for through, rows in layout.node_balance[domain].items():
+            blocks.append((rows[nodes], _stack(_source_cols(layout, group, sources[through]), n)))
+    return blocks
+
+
+def group_rows_cols(layout, group) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of the group's own equations against everything it sees."""
+    return group_blocks(layout, group)[0]
 
 
 def build_pattern(layout) -> sp.csc_matrix:
     """Boolean structure of dF/dy (and, restricted to differential columns, of dF/dyd)."""
     all_r, all_c = [], []
     for group in layout.groups:
-        rows, cols = group_rows_cols(layout, group)
-        if rows.size == 0 or cols.size == 0:
-            continue
-        r = np.repeat(rows[:, :, None], cols.shape[1], axis=2)
-        c = np.repeat(cols[:, None, :], rows.shape[1], axis=1)
-        keep = (r >= 0) & (c >= 0)
-        all_r.append(r[keep])
-        all_c.append(c[keep])
+        blocks = group_blocks(layout, group)
+        cols = blocks[0][1]
+        for rows, block_cols in blocks:
+            if rows.size == 0 or block_cols.size == 0:
+                continue
+            r = np.repeat(rows[:, :, None], block_cols.shape[1], axis=2)
+            c = np.repeat(block_cols[:, None, :], rows.shape[1], axis=1)
+            keep = (r >= 0) & (c >= 0)
+            all_r.append(r[keep])
+            all_c.append(c[keep])
         # promoted outputs of this group: row depends on everything the instance sees
         for promo in layout.promotions:
             if promo.gid != group.gid:

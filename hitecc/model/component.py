@@ -40,6 +40,12 @@ class Component:
 
     # node models: YAML `boundary:` keys -> input names
     boundary_keys: ClassVar[dict[str, str]] = {}
+    # elements: what each port flow (through variable) depends on, as own unknown names and
+    # "<port>.<across>" names (inputs are always included); None: on everything the element
+    # sees. A finer declaration means fewer Jacobian colours; the Jacobian check test verifies it.
+    flow_sources: ClassVar[dict[str, tuple[str, ...]] | None] = None
+    # node models: which through variables each balance equation sums (None: all of them)
+    balance_sources: ClassVar[dict[str, tuple[str, ...]] | None] = None
     # node models: the equations that sum port flows (None: all of them). A boundary's
     # equations fix its state and see no flow, so elements on it do not couple through it.
     balance_equations: ClassVar[tuple[str, ...] | None] = None

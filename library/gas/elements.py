@@ -43,6 +43,7 @@ class GasOrifice(Component):
                                 strictly_positive=True),
         "m_nominal": Param("kg/s", 1.0, (0.0, None), "nominal mass flow", strictly_positive=True),
     }
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "a.T", "b.T")}
     unknowns = {"m_dot": Unknown("kg/s", "m_nominal")}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"pr": Output("1", 1.0), "choked": Output("1", 1.0)}

@@ -33,6 +33,7 @@ class GasJunction(_GasNode):
     """Massless gas node. Equations: sum(m_dot out) = 0; sum(H_dot out) = 0."""
 
     carried = {"T": "energy"}
+    balance_sources = {"mass": ("m_dot",), "energy": ("H_dot",)}
     unknowns = {"p": Unknown("Pa", 1e5), "T": Unknown("K", 300.0)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 3e5)}
 
@@ -54,6 +55,7 @@ class GasVolume(_GasNode):
     params = {**GAS_PARAMS, "volume": Param("m^3", bounds=(0.0, None), strictly_positive=True,
                                              doc="gas volume")}
     carried = {"T": "energy"}
+    balance_sources = {"mass": ("m_dot",), "energy": ("H_dot",)}
     unknowns = {"p": Unknown("Pa", 1e5, differential=True), "T": Unknown("K", 300.0, differential=True)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 3e5)}
 

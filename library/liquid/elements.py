@@ -69,6 +69,7 @@ class Pipe(Component):
         "dz": Param("m", 0.0, doc="elevation rise from a to b"),
         **NOMINAL,
     }
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "a.h", "b.h")}
     unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"momentum": Equation("Pa", 1e5)}
     outputs = {"dp": Output("Pa", 1e5), "Re": Output("1", 1e4), "velocity": Output("m/s", 1.0)}
@@ -178,6 +179,7 @@ class ControlValve(Component):
     }
     inputs = {"position": Input("1", bounds=(0.0, 1.0), doc="valve position, 0 closed to 1 open")}
     actuated = "position"
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "in.h", "out.h")}
     unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"dp": Output("Pa", 1e5), "opening": Output("1", 1.0)}
@@ -215,6 +217,7 @@ class Orifice(Component):
                             strictly_positive=True),
         **NOMINAL,
     }
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "a.h", "b.h")}
     unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init=FLOW_GUESS)}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"dp": Output("Pa", 1e5)}

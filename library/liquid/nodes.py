@@ -80,6 +80,7 @@ class LiquidJunction(_LiquidNode):
     """
 
     carried = {"h": "energy"}
+    balance_sources = {"mass": ("m_dot",), "energy": ("H_dot",)}
     unknowns = {"p": Unknown("Pa", 1e5), "h": Unknown("J/kg", 1e5)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 1e5)}
     outputs = _liquid_outputs()
@@ -103,6 +104,7 @@ class LiquidVolume(_LiquidNode):
     params = {**_LiquidNode.params, "volume": Param("m^3", bounds=(0.0, None), strictly_positive=True,
                                                      doc="liquid volume")}
     carried = {"h": "energy"}
+    balance_sources = {"mass": ("m_dot",), "energy": ("H_dot", "m_dot")}
     unknowns = {"p": Unknown("Pa", 1e5, differential=True), "h": Unknown("J/kg", 1e5, differential=True)}
     equations = {"mass": Equation("kg/s", 1.0), "energy": Equation("W", 1e5)}
     outputs = _liquid_outputs()
