@@ -68,11 +68,6 @@ def group_blocks(layout, group) -> list[tuple[np.ndarray, np.ndarray]]:
     return blocks
 
 
-def group_rows_cols(layout, group) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) of the group's own equations against everything it sees."""
-    return group_blocks(layout, group)[0]
-
-
 def build_pattern(layout) -> sp.csc_matrix:
     """Boolean structure of dF/dy (and, restricted to differential columns, of dF/dyd)."""
     all_r, all_c = [], []
@@ -107,7 +102,6 @@ def build_pattern(layout) -> sp.csc_matrix:
 def colour_columns(pattern: sp.csc_matrix, columns: np.ndarray | None = None) -> np.ndarray:
     """Greedy distance-2 colouring: returns a colour per column (-1 for columns not coloured)."""
     csc = sp.csc_matrix(pattern)
-    csr = sp.csr_matrix(pattern)
     n = csc.shape[1]
     colour = np.full(n, -1, dtype=int)
     todo = np.arange(n) if columns is None else np.flatnonzero(columns)
@@ -126,5 +120,4 @@ def colour_columns(pattern: sp.csc_matrix, columns: np.ndarray | None = None) ->
         colour[j] = c
         for r in rows:
             row_colours[r].add(c)
-    del csr
     return colour
