@@ -2,9 +2,11 @@
 
 Each instance couples its rows (its own equations and the balance equations
 of the nodes on its ports) with its columns (its own unknowns, the across
-unknowns of those nodes, and the unknowns its inputs read). Columns that
-share no row get the same colour, so one residual evaluation per colour
-gives a whole finite-difference Jacobian.
+unknowns of those nodes, and the unknowns its inputs read). An element that
+declares `flow_sources` couples a node's balance rows only with what its port
+flows depend on, and a node's `balance_sources` say which flows each balance
+sums; both cut colours. Columns that share no row get the same colour, so one
+residual evaluation per colour gives a whole finite-difference Jacobian.
 """
 
 from __future__ import annotations
