@@ -120,8 +120,9 @@ class View:
     def flow(self, port: str, **through) -> None:
         g = self.group
         nodes = g.port_nodes[port]
-        inflow = self.ctx.inflow[g.port_domain[port]]
-        size = len(next(iter(inflow.values())))
+        domain = g.port_domain[port]
+        inflow = self.ctx.inflow[domain]
+        size = self.ctx.layout.domain_sizes[domain]
         for name, values in through.items():
             values = np.asarray(values, dtype=float)
             if values.ndim == 0:
