@@ -102,6 +102,8 @@ def value_description(decl: Param | Input, signal: bool = False) -> str:
     parts = [decl.doc] if decl.doc else []
     if getattr(decl, "choices", None):
         parts.append("one of " + ", ".join(decl.choices))
+    elif getattr(decl, "file", False):
+        parts.append("[a library name or a path relative to the file]")
     elif signal and decl.unit == "1":
         parts.append("[any unit: the SI magnitude is used]")
     else:
@@ -142,6 +144,8 @@ def param_schema(decl: Param, signal: bool = False) -> dict:
         body: dict = {"anyOf": [{"enum": list(decl.choices)}, _ref("parameter-ref")]}
     elif decl.vector:
         body = {"anyOf": [{"type": "array", "minItems": 1, "items": _ref("number")}, _ref("parameter-ref")]}
+    elif decl.file:
+        body = {"anyOf": [{"type": "string", "minLength": 1}, _ref("parameter-ref")]}
     else:
         body = _number_schema(decl.bounds, decl.strictly_positive)
         body = dict(body) if "anyOf" in body else {"anyOf": [body]}
@@ -386,6 +390,21 @@ def _solver_schema() -> dict:
     return {"type": "object", "additionalProperties": False, "properties": props}
 
 
+def _gas_model_schema() -> dict:
+    from hitecc.library.gas.thermo.models import GAS_MODEL_OPTIONS
+
+    variants = []
+    for name, options in GAS_MODEL_OPTIONS.items():
+        props: dict = {"model": {"const": name}}
+        for key, unit in options.items():
+            props[key] = ({"type": "string", "description": "fuel: jet-a or h2"} if unit is None else
+                          {**_number_schema((0.0, None), True), "description": f"{key} [{unit_text(unit)}]"})
+        variants.append({"type": "object", "required": ["model"], "additionalProperties": False,
+                         "properties": props})
+    return {"oneOf": variants, "description": "gas-path thermodynamics of the network (default nasa-frozen, "
+                                              "fuel jet-a): nasa-frozen, perfect, two-gas or equilibrium"}
+
+
 def _sections(sub: bool) -> list[str]:
     return list(loader.SUB_KEYS if sub else loader.TOP_KEYS)
 
@@ -463,6 +482,7 @@ def network_schema(draft: str = "2020-12") -> dict:
         "modes": {**named("mode"), "description": "discrete modes switched by conditions"},
         "monitors": {**named("monitor"), "description": "limits watched during the run"},
         "solver": _solver_schema(),
+        "gas_model": _gas_model_schema(),
         "log": {"type": "object", "additionalProperties": False,
                 "properties": {"variables": {"type": "array", "items": _ref("variable-path"),
                                              "description": "variables to record (default: everything)"}}},

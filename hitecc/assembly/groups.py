@@ -24,12 +24,15 @@ class InputSlot:
     mode_inst: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     mode_id: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
 
+    def __post_init__(self) -> None:
+        self._constant = not (len(self.var_inst) or len(self.sched_inst) or len(self.mode_inst))
+
     @property
     def is_constant(self) -> bool:
-        return not (len(self.var_inst) or len(self.sched_inst) or len(self.mode_inst))
+        return self._constant
 
     def values(self, ctx) -> np.ndarray:
-        if self.is_constant:
+        if self._constant:
             return self.base
         out = self.base.copy()
         if len(self.var_inst):
@@ -62,6 +65,10 @@ class Group:
     promoted_outputs: set = field(default_factory=set)  # outputs other blocks read
     sample_rate: float | None = None  # sampled control blocks: held between samples
     cache: dict = field(default_factory=dict)  # per-group constants a kernel derives once
+    # evaluation helpers (hitecc.assembly.view), filled on first use: per port, whether every
+    # instance is on a different node, and the unknown indices of its across variables
+    port_unique: dict = field(default_factory=dict)
+    port_gather: dict = field(default_factory=dict)
 
     @property
     def names(self) -> list[str]:

@@ -160,7 +160,7 @@ class Layout:
             group.domain_nodes = np.array([self.node_local[s.name] for s in specs], dtype=int)
         for pname, decl in cls.params.items():
             raw = [s.params.get(pname, decl.default) for s in specs]
-            if decl.choices is not None:
+            if decl.choices is not None or decl.file:
                 group.params[pname] = np.array(raw, dtype=object)
             elif decl.vector:
                 group.params[pname] = np.empty(len(raw), dtype=object)

@@ -71,6 +71,15 @@ class System:
         self.state_checked = [g for g in layout.groups if g.cls.needs_state_check(g)]
         self.hold = False  # True in the transient: sampled blocks held between samples
         self.held = np.zeros(self.n)
+        # Event functions come from the groups that declare events; node groups' kernels need every
+        # element's flows, so an event on a node group means evaluating everything.
+        self._event_groups = [g for g in self.other_groups if g.event_ids]
+        self._events_need_all = any(g.event_ids for g in self.node_groups)
+        # ... and those node groups' properties that the event groups' ports read
+        event_domains = {d for g in self._event_groups for d in g.port_domain.values()}
+        self._event_property_groups = [g for g in self.node_groups if g.domain in event_domains]
+        self._last_events = None  # (t, y, yd, discrete state, events) of the last `residual` call
+        self._switched_groups = [g for g in layout.groups if len(g.cls.modes) > 1]
 
     def _set_unknown_attributes(self) -> None:
         for group in self.layout.groups:
@@ -148,7 +157,40 @@ class System:
         return y
 
     def residual(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        return self.evaluate(t, y, yd, want_outputs=False).r
+        """F(t, y, yd). The event functions of the same evaluation are kept: the integrator asks for
+        them at the state its Newton iteration has just evaluated (see `event_values`)."""
+        if self.layout.n_events == 0:
+            return self.evaluate(t, y, yd, want_outputs=False).r
+        ctx = self.evaluate(t, y, yd, want_events=True, want_outputs=False)
+        self._last_events = (ctx.t, y.copy(), yd.copy(), self._discrete_state(), ctx.events)
+        return ctx.r
+
+    def _discrete_state(self) -> tuple:
+        """What besides (t, y, yd) the equations depend on: modes and the sampled blocks' holds."""
+        return (self.layout.mode_state.tobytes(), *(g.mode.tobytes() for g in self._switched_groups),
+                self.hold, self.held.tobytes() if self.hold else b"")
+
+    def _component_events(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
+        """The component event functions at (t, y, yd): those of the last `residual` call if it was
+        at this very point, else from the groups with events only (and the properties of the nodes
+        on their ports). Kernels read unknowns, inputs (unknowns, schedules, modes) and the node
+        properties of their ports, never another element's results, so the values are the same as
+        a full evaluation's (tests/unit/assembly/test_partial_evaluation.py)."""
+        last = self._last_events
+        if (last is not None and last[0] == float(t) and np.array_equal(last[1], y) and np.array_equal(last[2], yd)
+                and last[3] == self._discrete_state()):
+            return last[4].copy()
+        if self._events_need_all:
+            return self.evaluate(t, y, yd, want_events=True, want_outputs=False).events
+        self.residual_evaluations += 1
+        ctx = EvalContext(self.layout, t, y, yd, True, False)
+        for g in self._event_property_groups:
+            g.component.properties(View(ctx, g))
+        for g in self._event_groups:
+            g.component.evaluate(View(ctx, g))
+        if self.hold:
+            self._hold_sampled(ctx)
+        return ctx.events
 
     def jacobians(self, t: float, y: np.ndarray, yd: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix]:
         """(dF/dy, dF/dyd) by coloured finite differences."""
@@ -173,7 +215,7 @@ class System:
         layout = self.layout
         if layout.n_events == 0:
             return np.zeros(0)
-        g = self.evaluate(t, y, yd, want_events=True, want_outputs=False).events
+        g = self._component_events(t, y, yd)
         for k, (m, spec, switch) in enumerate(layout.mode_switches):
             current = spec.values[int(layout.mode_state[m])]
             applicable = current != switch.to and (not switch.from_values or current in switch.from_values)
@@ -210,9 +252,72 @@ class System:
         algebraic unknowns (the integrator's first predictor needs them)."""
         from hitecc.solve.steady import algebraic_rates, solve_consistent
 
-        lu_cache: dict = {}  # the three solves (state, rates at t and t + dt) share a factorisation
+        lu_cache: dict = {}  # the solves (state, and rates if the linear rates fail) share a factorisation
         y, yd = solve_consistent(self, t, y, yd, lu_cache=lu_cache)
-        return y, algebraic_rates(self, t, y, yd, lu_cache=lu_cache)
+        rates = self._linear_rates(t, y, yd, lu_cache)
+        if rates is None:  # the difference of two tightly converged consistent states (slower)
+            rates = algebraic_rates(self, t, y, yd, lu_cache=lu_cache)
+        return y, rates
+
+    def _linear_rates(self, t: float, y: np.ndarray, yd: np.ndarray, lu_cache: dict,
+                      refinements: int = 2, tol: float = 1e-4) -> np.ndarray | None:
+        """yd with the algebraic entries replaced by their time derivatives along the consistent
+        manifold, from the linearised consistency condition (None if that fails).
+
+        With z the consistent solve's unknowns (yd of the differential, y of the algebraic unknowns)
+        and the differential values moving along yd, d/dt F(t, y(t), yd(t)) = 0 gives
+            J_z dz/dt = -(dF/dt + dF/dy_diff yd_diff) =: -b,
+        and dz/dt holds the algebraic rates. b is one forward difference over dt (the step the
+        nonlinear difference of `hitecc.solve.steady.algebraic_rates` takes); J_z is the consistent
+        solve's last factorisation (possibly from an earlier iterate), so the solution is refined
+        with directional differences of F (one evaluation each) until the correction is below `tol`
+        relative to the largest scaled rate (the differences' own noise is about 1e-5 of it). Three to
+        four evaluations instead of two Newton solves to 1e-13 (up to 900 evaluations when those
+        stall); the two agree to about 1e-4 (the nonlinear one is a secant over dt, this the tangent).
+        """
+        algebraic = ~self.differential
+        if not algebraic.any():
+            return yd
+        from hitecc.errors import DomainError
+        from hitecc.solve.linear import factorize
+
+        use_yd = self.differential
+        dt = 1e-5 * max(1.0, abs(t))
+        scale = self.scale
+        z0 = np.where(use_yd, yd, y)
+
+        def f(z):
+            return self.residual(t, np.where(use_yd, y, z), np.where(use_yd, z, yd))
+
+        try:
+            r0 = self.residual(t, y, yd)
+            r1 = self.residual(t + dt, np.where(use_yd, y + dt * yd, y), yd)
+            b = (r1 - r0) / dt
+            lu = lu_cache.get("lu")
+            if lu is None:
+                lu = lu_cache["lu"] = factorize(self.mixed_jacobian(t, y, yd, use_yd))
+            w = -lu.solve(b)
+            for _ in range(refinements):
+                if not np.all(np.isfinite(w)):
+                    return None
+                size = float(np.max(np.abs(w) / scale, initial=0.0))
+                if size == 0.0:
+                    break
+                eps = 1e-7 / size  # a perturbation of 1e-7 nominal scales at most
+                jw = (f(z0 + eps * w) - r0) / eps
+                dw = -lu.solve(jw + b)
+                w = w + dw
+                change = float(np.max(np.abs(dw) / scale, initial=0.0)) / max(size, 1.0)
+                if change <= tol:
+                    break
+            else:
+                if change > 1e2 * tol:  # not converging: a stale factorisation too far off
+                    return None
+        except (DomainError, np.linalg.LinAlgError, FloatingPointError, ZeroDivisionError, ValueError):
+            return None
+        if not np.all(np.isfinite(w)):
+            return None
+        return np.where(algebraic, w, yd)
 
     # -- reporting ----------------------------------------------------------
     def describe_worst(self, r: np.ndarray, count: int = 5) -> list[WorstResidual]:

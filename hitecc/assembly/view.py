@@ -25,7 +25,14 @@ class EvalContext:
                        for d, n in layout.domain_sizes.items()}
         self.props: dict[str, dict[str, np.ndarray]] = {d: {} for d in layout.domain_sizes}
         self.outputs: dict[int, dict[str, np.ndarray]] = {}
-        self.schedule_values = layout.evaluate_schedules(self.t)
+        # schedules are functions of t alone: the evaluations at one time (a Jacobian's columns) share them
+        memo = layout.__dict__.get("_schedule_memo")
+        if memo is not None and memo[0] == self.t:
+            self.schedule_values = memo[1]
+        else:
+            self.schedule_values = layout.evaluate_schedules(self.t)
+            self.schedule_values.flags.writeable = False
+            layout._schedule_memo = (self.t, self.schedule_values)
         self.mode_values = layout.global_mode_values()
         self.events = np.full(layout.n_events, -1.0) if want_events else None
         # Inside Newton only promoted outputs are needed; the rest are for recording.
@@ -35,18 +42,24 @@ class EvalContext:
 class PortView:
     """A port's node quantities, gathered for every instance of the group."""
 
-    __slots__ = ("_ctx", "_domain", "_nodes", "_across_idx")
+    __slots__ = ("_ctx", "_domain", "_nodes", "_across_idx", "_gathered")
 
-    def __init__(self, ctx: EvalContext, domain: str, nodes: np.ndarray):
+    def __init__(self, ctx: EvalContext, domain: str, nodes: np.ndarray, gathered: dict | None = None):
         self._ctx = ctx
         self._domain = domain
         self._nodes = nodes
         self._across_idx = ctx.layout.across_idx[domain]
+        # unknown indices of this port's across variables, by name (the group keeps them across calls)
+        self._gathered = {} if gathered is None else gathered
 
     def __getattr__(self, name: str) -> np.ndarray:
-        idx = self._across_idx.get(name)
+        idx = self._gathered.get(name)
         if idx is not None:
-            return self._ctx.y[idx[self._nodes]]
+            return self._ctx.y[idx]
+        across = self._across_idx.get(name)
+        if across is not None:
+            idx = self._gathered[name] = across[self._nodes]
+            return self._ctx.y[idx]
         props = self._ctx.props[self._domain]
         if name in props:
             return props[name][self._nodes]
@@ -64,11 +77,14 @@ class PortView:
 class View:
     """One group's window onto an evaluation: values in, residuals/flows/outputs out."""
 
+    __slots__ = ("ctx", "group", "n", "t", "_ports")
+
     def __init__(self, ctx: EvalContext, group):
         self.ctx = ctx
         self.group = group
         self.n = group.n
         self.t = ctx.t
+        self._ports = None
 
     # -- values -----------------------------------------------------------
     def __getitem__(self, name: str) -> np.ndarray:
@@ -88,8 +104,19 @@ class View:
         return self.ctx.yd[self.group.unknown_idx[name]]
 
     def port(self, name: str) -> PortView:
+        ports = self._ports
+        if ports is None:
+            ports = self._ports = {}
+        else:
+            view = ports.get(name)
+            if view is not None:
+                return view
         g = self.group
-        return PortView(self.ctx, g.port_domain[name], g.port_nodes[name])
+        gathered = g.port_gather.get(name)
+        if gathered is None:
+            gathered = g.port_gather[name] = {}
+        view = ports[name] = PortView(self.ctx, g.port_domain[name], g.port_nodes[name], gathered)
+        return view
 
     @property
     def mode(self) -> np.ndarray:
@@ -120,9 +147,15 @@ class View:
     def flow(self, port: str, **through) -> None:
         g = self.group
         nodes = g.port_nodes[port]
-        domain = g.port_domain[port]
-        inflow = self.ctx.inflow[domain]
-        size = self.ctx.layout.domain_sizes[domain]
+        inflow = self.ctx.inflow[g.port_domain[port]]
+        unique = g.port_unique.get(port)
+        if unique is None:
+            unique = g.port_unique[port] = len(np.unique(nodes)) == len(nodes)
+        if unique:  # each node once: a scatter-add, the same sums as the bincount below
+            for name, values in through.items():
+                inflow[name][nodes] += values
+            return
+        size = self.ctx.layout.domain_sizes[g.port_domain[port]]
         for name, values in through.items():
             values = np.asarray(values, dtype=float)
             if values.ndim == 0:

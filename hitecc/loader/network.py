@@ -34,7 +34,7 @@ from hitecc.units import check_unit, to_si, to_si_base, to_si_list
 FORMAT_VERSION = 1
 OPTIONAL_SECTIONS = ("solver", "log", "inputs", "monitors", "modes", "controls")
 TOP_KEYS = ("format-version", "name", "description", "parameters", "include", "nodes", "elements", "controls",
-            "inputs", "modes", "monitors", "solver", "log")
+            "inputs", "modes", "monitors", "solver", "log", "gas_model")
 SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "include", "nodes", "elements",
             "controls", "inputs", "modes", "monitors")
 NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "control", "description")
@@ -177,6 +177,7 @@ class NetworkBuilder:
         self._controls()
         self._monitors()
         if not self.prefix:
+            self._gas_model()
             self._solver()
             self._log()
             self._check_ports_used()
@@ -370,7 +371,7 @@ class NetworkBuilder:
             boundary = body.get("boundary")
             if isinstance(boundary, dict):
                 check_keys(self.doc, path + ("boundary",), boundary, cls.boundary_keys,
-                           required=cls.boundary_keys)
+                           required=[k for k, i in cls.boundary_keys.items() if cls.inputs[i].default is None])
                 for key, value in boundary.items():
                     iname = cls.boundary_keys[key]
                     spec.inputs[iname] = self._input_ref(spec, cls.inputs[iname], value, path + ("boundary", key),
@@ -573,6 +574,9 @@ class NetworkBuilder:
         if decl.choices is not None:
             spec.params[name] = check_choice(doc, path, doc.text_of(path, value), decl.choices, name)
             return
+        if decl.file:
+            spec.params[name] = self._file_param(name, value, path)
+            return
         if decl.vector:
             items = _as_list(doc, value, path)
             if not items:
@@ -591,6 +595,19 @@ class NetworkBuilder:
             number = to_si(value, decl.unit, doc=doc, path=path)
         self._bounds(number, decl.bounds, decl.strictly_positive, decl.unit, name, path)
         spec.params[name] = number
+
+    def _file_param(self, name, value, path) -> str:
+        if not isinstance(value, str) or not value.strip():
+            raise self.err(f"{name} must be a file name", path,
+                           allowed="a library name (e.g. axi5) or a path relative to this file")
+        text = value.strip()
+        if "/" not in text and "." not in text:
+            return text  # a library name: the element resolves it and suggests the known ones
+        file = (Path(self.doc.file).parent / text).resolve()
+        if not file.is_file():
+            raise self.err(f"cannot read {name} file {text!r}", path,
+                           allowed="a library name (e.g. axi5) or a path relative to this file")
+        return str(file)
 
     def _bounds(self, number, bounds, strict, unit, name, path) -> None:
         lo, hi = bounds
@@ -742,6 +759,29 @@ class NetworkBuilder:
             raise doc.error(f"{spec.type_name} {name!r} has no variable {var!r}", tuple(path),
                             allowed=", ".join(sorted(names)), suggestions=did_you_mean(var, names))
         return None if spec.kind == "control" else names[var]
+
+    def _gas_model(self) -> None:
+        """`gas_model: {model: nasa-frozen, fuel: jet-a}` (or perfect / two-gas with cp, gamma options)."""
+        if "gas_model" not in self.data:
+            return
+        from hitecc.library.gas.thermo.models import GAS_MODEL_OPTIONS, get_gas_model
+
+        path = ("gas_model",)
+        body = check_mapping(self.doc, path, self.data["gas_model"] or {})
+        if "model" not in body:
+            raise self.err("missing required key 'model'", path, allowed=", ".join(GAS_MODEL_OPTIONS))
+        name = check_choice(self.doc, path + ("model",), body["model"], list(GAS_MODEL_OPTIONS), "gas model")
+        options = GAS_MODEL_OPTIONS[name]
+        check_keys(self.doc, path, body, ("model", *options))
+        spec: dict = {"model": name}
+        for key, unit in options.items():
+            if key in body:
+                spec[key] = str(body[key]) if unit is None else to_si(body[key], unit, doc=self.doc, path=path + (key,))
+        try:
+            get_gas_model(name, **{k: v for k, v in spec.items() if k != "model"})
+        except InputError as exc:
+            raise self.err(exc.message, path, allowed=exc.allowed, suggestions=exc.suggestions) from None
+        self.net.gas_model = spec
 
     def _solver(self) -> None:
         body = check_mapping(self.doc, ("solver",), self.data.get("solver", {}) or {})

@@ -26,7 +26,7 @@ class Param:
     """A constant parameter, converted to SI (`unit`) at load time.
 
     `bounds` are inclusive (None = unbounded); `default` None means required.
-    A `choices` tuple makes it a string option instead of a number.
+    A `choices` tuple makes it a string option instead of a number; `file` a data file name.
     """
 
     unit: str = "1"
@@ -36,6 +36,9 @@ class Param:
     choices: tuple[str, ...] | None = None
     strictly_positive: bool = False
     vector: bool = False  # a list of numbers (a table axis or its values)
+    # a data file: a library name (no directory, no suffix: the element resolves it) or a path relative
+    # to the YAML file that writes it (stored absolute)
+    file: bool = False
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,16 @@ DOMAINS: dict[str, Domain] = {
                  Variable("H_dot", "W", 3e5, doc="enthalpy flow into the element")),
         doc="gas: pressure and temperature (calorically perfect gas model for now)",
     ),
+    "gaspath": Domain(
+        "gaspath",
+        across=(Variable("Pt", "Pa", 1e5, (1.0, None), 1e5, "total pressure"),
+                Variable("Tt", "K", 500.0, (100.0, 4000.0), 300.0, "total temperature"),
+                Variable("far", "1", 0.02, (0.0, 1.0), 0.0, "fuel-air ratio (kg fuel burnt or unburnt per kg air)")),
+        through=(Variable("m_dot", "kg/s", 10.0, doc="mass flow into the element"),
+                 Variable("H_dot", "W", 1e7, doc="total enthalpy flow into the element (gas model's datum)"),
+                 Variable("m_fuel", "kg/s", 0.2, doc="fuel-derived part of the mass flow, m far/(1 + far)")),
+        doc="engine gas path: total pressure, total temperature and fuel-air ratio (gas model of the network)",
+    ),
     "thermal": Domain(
         "thermal",
         across=(Variable("T", "K", 300.0, (1e-3, None), 300.0, "temperature"),),

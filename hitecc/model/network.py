@@ -127,6 +127,9 @@ class Network:
     solver: SolverSpec = field(default_factory=SolverSpec)
     log_variables: list[str] | None = None  # None: record everything
     composites: dict[str, str] = field(default_factory=dict)  # expanded composite element -> its type
+    # `gas_model:` of the file: the gas-path thermodynamics ({"model": name, **options}); the gas-path
+    # library builds the model (hitecc.library.engine.gas), the core only carries the settings
+    gas_model: dict = field(default_factory=lambda: {"model": "nasa-frozen", "fuel": "jet-a"})
 
     def components(self) -> list[ComponentSpec]:
         return self.nodes + self.elements + self.controls

@@ -41,6 +41,12 @@ LIBRARY_MODULES = (
     "hitecc.library.kinematics.flap",
     "hitecc.library.kinematics.actuator",
     "hitecc.library.kinematics.aero",
+    "hitecc.library.engine.nodes",
+    "hitecc.library.engine.duct",
+    "hitecc.library.engine.turbomachines",
+    "hitecc.library.engine.burner",
+    "hitecc.library.engine.metering",
+    "hitecc.library.engine.nozzle",
 )
 
 

@@ -6,8 +6,10 @@ entry is not finite. The rest of the engine only ever calls this, so the
 backend can change in one place. Backends (docs/linear-solvers.md has the
 measurements behind the choice):
 
-- "dense": LAPACK getrf/getrs (scipy.linalg.lu_factor), up to DENSE_LIMIT unknowns;
-  also rejects numerically singular matrices (pivot ratio below 1e-14).
+- "dense": LAPACK getrf/getrs (scipy.linalg.lu_factor), up to DENSE_LIMIT unknowns, of the
+  equilibrated matrix R A C (rows, then columns, scaled by powers of two to a max-abs entry
+  near 1); also rejects numerically singular matrices (pivot ratio below PIVOT_RATIO = 1e-14 on
+  the equilibrated matrix, so the verdict does not depend on the units of rows or columns).
 - "klu": SuiteSparse KLU through the optional package kvxopt, used above
   DENSE_LIMIT when kvxopt is importable. Its symbolic analysis (BTF + AMD
   ordering) depends on the sparsity pattern only, so it is done once per
@@ -54,6 +56,9 @@ except ImportError:  # pragma: no cover - depends on the environment
 # Up to this size the dense LU: KLU would save a few tens of microseconds per factorisation (see
 # docs/linear-solvers.md), but only the dense LU also catches numerically singular matrices.
 DENSE_LIMIT = 60
+# The dense LU calls a matrix singular when its smallest pivot is below this fraction of its largest,
+# on the equilibrated matrix (rows and columns scaled to a max-abs entry near 1): scale-invariant.
+PIVOT_RATIO = 1e-14
 # Iterative-refinement steps per KLU solve. KLU pivots with a threshold (0.001, diagonal preferred) and
 # scales rows; on our badly scaled pipe matrices that leaves residuals 5-200x SuperLU's, which shows
 # in weakly determined unknowns (trimmed junction enthalpies: 5e-8 relative error instead of 1e-10).
@@ -116,21 +121,53 @@ class _Empty(Factorization):
         return np.array(rhs, dtype=float)
 
 
+def equilibrate(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(R A C, r, c): rows, then columns, scaled by powers of two to a max-abs entry in [0.5, 1).
+
+    r_i = 2^-e_i with max_j |A_ij| = m 2^e_i (m in [0.5, 1)), then c_j likewise for the row-scaled
+    matrix (LAPACK's xGEEQUB). Powers of two make the scaling exact: R A C holds A's digits, and
+    A x = b becomes (R A C) y = R b, x = C y. Raises LinAlgError if a row or a column is all zero
+    (or below the smallest normal number, where 2^-e would overflow).
+    """
+    absa = np.abs(a)
+    rmax = absa.max(axis=1)
+    if not rmax.min() >= _TINY:
+        raise np.linalg.LinAlgError(f"singular matrix (row {int(np.argmin(rmax))} is zero)")
+    r = np.ldexp(1.0, -np.frexp(rmax)[1])
+    absa *= r[:, None]
+    cmax = absa.max(axis=0)
+    if not cmax.min() >= _TINY:
+        raise np.linalg.LinAlgError(f"singular matrix (column {int(np.argmin(cmax))} is zero)")
+    c = np.ldexp(1.0, -np.frexp(cmax)[1])
+    return a * r[:, None] * c[None, :], r, c
+
+
+_TINY = np.finfo(float).tiny
+
+
 class _Dense(Factorization):
+    """LAPACK LU of the equilibrated matrix R A C (see `equilibrate`), so that its pivot check
+    (PIVOT_RATIO) does not depend on the units of the equations or the unknowns."""
+
     backend = "dense"
 
     def __init__(self, csc: sp.csc_matrix):
         super().__init__(csc.shape)
+        scaled, self._r, self._c = equilibrate(csc.toarray())
         with warnings.catch_warnings():  # singularity is checked below and reported by name
             warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
-            self._lu = scipy.linalg.lu_factor(csc.toarray(), check_finite=False)
-        # lu_factor does not raise on singular matrices: check the pivots.
+            self._lu = scipy.linalg.lu_factor(scaled, overwrite_a=True, check_finite=False)
+        # lu_factor does not raise on singular matrices: check the pivots (of the scaled matrix,
+        # whose entries are at most 1 in magnitude in every row and column).
         piv = np.abs(np.diag(self._lu[0]))
-        if piv.min() <= 1e-300 or piv.min() < 1e-14 * piv.max():
+        if not piv.min() >= PIVOT_RATIO * piv.max():
             raise np.linalg.LinAlgError("singular matrix")
 
     def solve(self, rhs):
-        return scipy.linalg.lu_solve(self._lu, rhs, check_finite=False)
+        rhs = np.asarray(rhs, dtype=float)
+        if rhs.ndim == 1:
+            return self._c * scipy.linalg.lu_solve(self._lu, self._r * rhs, check_finite=False)
+        return self._c[:, None] * scipy.linalg.lu_solve(self._lu, self._r[:, None] * rhs, check_finite=False)
 
 
 class _SuperLU(Factorization):

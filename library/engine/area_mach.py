@@ -1,0 +1,170 @@
+"""Isentropic quasi-1-D flow of a frozen gas (variable cp) and the area-Mach relation.
+
+The states of an isentropic expansion from totals (Tt, pt) at fuel-air ratio far are parametrised
+by their static temperature T, which makes every quantity explicit (no inner iteration):
+
+    V^2 = 2 (h(Tt) - h(T))                          energy
+    ln p = ln pt + (s(T, pt) - s(Tt, pt)) / R       s(T, p) = s(Tt, pt), frozen R
+    rho V = p V / (R T),   M = V / sqrt(gamma(T) R T)
+
+(the same relations as hitecc.library.gas.thermo.flow, so states agree with gas.static_from_total
+to round-off). The mass flux rho V has its maximum at M = 1 (d ln(rho V) = (1 - M^2) d ln V; for a
+thermally perfect gas the isentropic sound speed is sqrt(gamma(T) R T)), where
+
+    d ln(rho V) / d ln T = cp/R - 1 - cp T / V^2     (zero at V^2 = gamma R T since R/cp = (gamma-1)/gamma).
+
+The area ratio A/A* = (rho V)* / (rho V), from continuity, is Anderson's eq. 5.20 for a perfect gas,
+A/A* = (1/M) [2/(g+1) (1 + (g-1)/2 M^2)]^((g+1)/(2(g-1))) (Modern Compressible Flow, 3rd ed.), and
+holds for variable cp as written. Its inverse has a double root at the sonic point (A/A* - 1 ~ (M-1)^2),
+so it is solved in the regular variable
+
+    u(T) = sign(T - T*) sqrt(ln((rho V)* / (rho V)(T))),    u = +/- sqrt(ln(A/A*)),
+
+which is smooth and increasing in ln T through the sonic point (u ~ alpha (ln T - ln T*), alpha =
+sqrt((g+1)/2)/(g-1) for a perfect gas): bracketed Newton, subsonic branch T* < T < Tt, supersonic
+branch 0.02 T* < T < T* (A/A* up to ~1e4). Near A/A* = 1 the branch Mach numbers are ill-conditioned
+by nature: a relative change eps of the area moves M by ~sqrt(eps).
+
+Only frozen models (perfect, two-gas sections, nasa-frozen): with `equilibrium` R depends on T and p
+and the explicit entropy relation does not hold (InputError).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from hitecc.errors import InputError
+
+from .roots import bracketed_newton
+
+SUBSONIC, SUPERSONIC = "subsonic", "supersonic"
+BRANCHES = (SUBSONIC, SUPERSONIC)
+T_MIN_OVER_SONIC = 0.02  # lower end of the supersonic bracket, T / T*
+T_FLOOR = 10.0  # K, the thermo library's own floor
+
+
+def _f(x):
+    return np.asarray(x, dtype=float)
+
+
+def _out(x):
+    x = np.asarray(x, dtype=float)
+    return x[()] if x.ndim == 0 else x
+
+
+def check_frozen(gas):
+    if getattr(gas, "needs_pressure", False):
+        raise InputError(f"quasi-1-D nozzle flow needs a frozen gas model, not {gas.name!r}",
+                         allowed="perfect, two-gas (a section), nasa-frozen")
+
+
+def check_branch(branch: str) -> str:
+    if branch not in BRANCHES:
+        raise InputError(f"unknown flow branch {branch!r}", allowed=", ".join(BRANCHES))
+    return branch
+
+
+class IsentropicState(NamedTuple):
+    """Static state on the isentrope: T [K], p [Pa], V [m/s], Mach, ln(rho V) and d ln(rho V)/d ln T."""
+
+    T: np.ndarray
+    p: np.ndarray
+    V: np.ndarray
+    mach: np.ndarray
+    ln_flux: np.ndarray
+    dln_flux: np.ndarray
+
+
+class Isentrope:
+    """The isentropic expansion from totals (Tt, pt, far), states parametrised by static T.
+
+    Tt and pt broadcast together; far is a scalar or an array of that shape. T_sonic, p_sonic,
+    flux_sonic (= gas.mass_flux(Tt, pt, 1, far)) are computed once.
+    """
+
+    def __init__(self, gas, Tt, pt, far=0.0):
+        check_frozen(gas)
+        self.gas = gas
+        self.Tt, self.pt = np.broadcast_arrays(_f(Tt), _f(pt))
+        self.far = far if np.ndim(far) == 0 else np.broadcast_to(_f(far), self.Tt.shape)
+        self.ht = gas.h(self.Tt, self.far)
+        self.st = gas.s(self.Tt, self.pt, self.far)
+        self.R = gas.R(self.Tt, self.far)
+        T_sonic, _ = gas.static_from_total(self.Tt, self.pt, 1.0, self.far)
+        self.T_sonic = np.broadcast_to(_f(T_sonic), self.Tt.shape)
+        sonic = self.at(self.T_sonic)
+        self.p_sonic, self.ln_flux_sonic = sonic.p, sonic.ln_flux
+        self.gamma_sonic = gas.gamma(self.T_sonic, self.far)
+
+    @property
+    def flux_sonic(self):
+        return np.exp(self.ln_flux_sonic)
+
+    def at(self, T) -> IsentropicState:
+        """The state at static temperature T (< Tt; T = Tt is the stagnation state)."""
+        gas, far = self.gas, self.far
+        T = _f(T)
+        cp = gas.cp(T, far)
+        V2 = np.maximum(2.0 * (self.ht - gas.h(T, far)), 0.0)
+        ln_p = np.log(self.pt) + (gas.s(T, self.pt, far) - self.st) / self.R
+        V = np.sqrt(V2)
+        mach = V / np.sqrt(gas.gamma(T, far) * self.R * T)
+        with np.errstate(divide="ignore"):
+            ln_flux = ln_p - np.log(self.R * T) + 0.5 * np.log(V2)
+            dln_flux = cp / self.R - 1.0 - cp * T / V2
+        return IsentropicState(T, np.exp(ln_p), V, mach, ln_flux, dln_flux)
+
+    def at_pressure(self, p) -> IsentropicState:
+        """The state at static pressure p (<= pt)."""
+        p = np.minimum(_f(p), self.pt)
+        return self.at(self.gas.T_from_s(self.st, p, self.far, T_guess=self.Tt * (p / self.pt) ** 0.25))
+
+    def at_area_ratio(self, area_ratio, branch: str) -> IsentropicState:
+        """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic")."""
+        check_branch(branch)
+        area_ratio = np.broadcast_to(_f(area_ratio), self.Tt.shape)
+        if np.any(~(area_ratio >= 1.0 - 1e-12)):
+            raise InputError(f"area ratio A/A* = {np.min(area_ratio):.6g} is below 1 (no isentropic state)",
+                             allowed="A/A* >= 1")
+        sign = 1.0 if branch == SUBSONIC else -1.0
+        u_target = sign * np.sqrt(np.log(np.maximum(area_ratio, 1.0)))
+        x_sonic = np.log(self.T_sonic)
+        g = self.gamma_sonic
+        x0 = x_sonic + u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0))  # perfect-gas slope at the sonic point
+        if branch == SUBSONIC:
+            lo, hi = x_sonic, np.log(self.Tt)
+        else:
+            lo, hi = np.log(np.maximum(T_MIN_OVER_SONIC * self.T_sonic, T_FLOOR)), x_sonic
+
+        def residual(x):
+            state = self.at(np.exp(x))
+            deficit = np.maximum(self.ln_flux_sonic - state.ln_flux, 0.0)
+            u = np.sign(x - x_sonic) * np.sqrt(deficit)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                slope = -state.dln_flux / (2.0 * u)
+            return u - u_target, slope
+
+        x = bracketed_newton(residual, x0, lo, hi, what=f"{branch} Mach number at A/A*")
+        x = np.where(u_target == 0.0, x_sonic, x)
+        return self.at(np.exp(x))
+
+
+def area_ratio_mach(gas, Tt, pt, area_ratio, far=0.0, branch: str = SUBSONIC):
+    """Mach number where A/A* = area_ratio (>= 1) on the subsonic or supersonic branch.
+
+    A/A* = gas.mass_flux(Tt, pt, 1, far) / gas.mass_flux(Tt, pt, M, far) (variable cp); vectorised
+    over Tt, pt, area_ratio (far a scalar or of their broadcast shape).
+    """
+    Tt, pt, area_ratio = np.broadcast_arrays(_f(Tt), _f(pt), _f(area_ratio))
+    return _out(Isentrope(gas, Tt, pt, far).at_area_ratio(area_ratio, branch).mach)
+
+
+def area_ratio_of_mach(gas, Tt, pt, mach, far=0.0):
+    """A/A* at Mach number `mach` (> 0): the mass-flux ratio (rho V)* / (rho V)."""
+    return _out(gas.mass_flux(Tt, pt, 1.0, far) / gas.mass_flux(Tt, pt, mach, far))
+
+
+__all__ = ["BRANCHES", "SUBSONIC", "SUPERSONIC", "IsentropicState", "Isentrope", "area_ratio_mach",
+           "area_ratio_of_mach"]

@@ -1,0 +1,69 @@
+"""The fuel a burner takes from its liquid port: its enthalpy on the gas model's datum, its heating value.
+
+A burner's fuel port is a node of the fuel network (liquid domain: pressure, specific enthalpy on
+the fluid model's own datum). On the NASA (absolute) datum of the frozen gas models the fuel
+brings
+
+    h_fuel(T) = h_f(298.15 K) + integral_298.15^T cp dT = h_f(298.15) + (h_node - h_fluid(p_node, 298.15 K))
+
+with h_f(298.15) the NASA enthalpy of the fuel at 298.15 K in the phase the fuel is delivered in
+(Jet-A(L) for jet-a, gaseous H2, whose heat of formation is zero, for h2; the fluid tables take the
+hydrogen through its boiling and heating). The lower heating value of the gas model's fuel,
+
+    LHV = [h_air(298.15) + f h_f(298.15) - (1 + f) h_products(298.15, f)] / f   (lean f, water as vapour),
+
+is exact for the frozen model at any lean f (products are linear in the fuel burnt). The perfect and
+two-gas models have no heat of formation: their burners add the `lhv` parameter (Mattingly's h_PR).
+Which liquid fluids a fuel may arrive as: FUEL_FLUIDS.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from hitecc.library.gas.thermo.mixture import resolve_fuel
+from hitecc.library.gas.thermo.species import get_species
+
+T_REF = 298.15
+# the liquid-domain fluids (hitecc.library.liquid.fluids) that carry each gas-model fuel
+FUEL_FLUIDS = {"jet-a": ("n-dodecane",), "h2": ("hydrogen", "parahydrogen")}
+
+
+@functools.cache
+def formation_enthalpy(fuel: str) -> float:
+    """h_f(298.15 K) [J/kg] of the fuel as delivered (liquid Jet-A, gaseous H2) on the NASA datum."""
+    spec = resolve_fuel(fuel)
+    species = get_species(spec.liquid or spec.species)
+    return float(species.h_RT(T_REF) * T_REF * species.R)
+
+
+@functools.cache
+def lower_heating_value(model_name: str, fuel: str) -> float:
+    """LHV [J/kg] of the frozen gas model's fuel at 298.15 K (see the module docstring)."""
+    from hitecc.library.gas.thermo import get_gas_model
+
+    gas = get_gas_model(model_name, fuel=fuel)
+    f = 0.01
+    return float((gas.h(T_REF, 0.0) + f * formation_enthalpy(fuel) - (1.0 + f) * gas.h(T_REF, f)) / f)
+
+
+def port_fluids(layout, nodes: np.ndarray) -> list[tuple[object, np.ndarray]]:
+    """(liquid fluid model, positions in `nodes`) for liquid-domain node indices `nodes`."""
+    from hitecc.library.liquid.nodes import _LiquidNode
+
+    found = []
+    for model, domain_nodes in _LiquidNode.domain_fluids(layout):
+        pos = np.flatnonzero(np.isin(nodes, domain_nodes))
+        if len(pos):
+            found.append((model, pos))
+    return found
+
+
+def sensible_reference(layout, nodes: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """h_fluid(p, 298.15 K) of each fuel node's fluid (the datum shift of the integral of cp dT)."""
+    out = np.empty(len(nodes))
+    for model, pos in port_fluids(layout, nodes):
+        out[pos] = model.h_from_T(p[pos], T_REF)
+    return out

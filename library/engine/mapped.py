@@ -1,0 +1,79 @@
+"""Maps of a compressor or turbine group: loaded once, scaled to each instance's design point.
+
+An element's `map` parameter is a library map name (library/maps/<name>.yaml, docs/maps.md) or a
+path to a map file. Each instance gets a ScaledMap from its design values (closed-form scalars,
+hitecc.library.maps.design_scalars); instances are evaluated one map at a time (a group has a
+handful of turbomachines, each on its own map), with all the arrays of that map's instances.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from hitecc.errors import InputError, did_you_mean
+from hitecc.library.maps import ScaledMap, design_scalars, library_map, load_map
+from hitecc.library.maps.mapfile import LIBRARY
+
+
+def _map_path(group, i: int, kind: str) -> Path:
+    name = str(group.params["map"][i])
+    if "/" in name or name.endswith(".yaml"):
+        return Path(name)
+    path = library_map(name)
+    if not path.is_file():
+        known = sorted(p.stem for p in LIBRARY.glob("*.yaml"))
+        hint = did_you_mean(name, known)
+        raise group.error(i, f"no library map {name!r}" + (f" (did you mean {hint[0]!r}?)" if hint else ""),
+                          param="map", allowed=", ".join(known) + ", or a path to a map file") from None
+    return path
+
+
+MAP_PARAMS_DOC = """map (library name or file), design_flow [kg/s] (corrected flow at the design point), design_PR,
+design_eff, design_speed [rad/s] (mechanical speed at the design point), design_Tt [K] (inlet total temperature
+there: the corrected-speed reference), map_speed, map_line (the map point the design sits at; 0: the file's)"""
+
+
+def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
+    """(scaled map, instance indices) per distinct map and design point of the group (cached)."""
+    found = group.cache.get("maps")
+    if found is not None:
+        return found
+    by_key: dict[tuple, list[int]] = {}
+    scaled: dict[tuple, ScaledMap] = {}
+    for i, spec in enumerate(group.specs):
+        path = _map_path(group, i, kind)
+        pmap = load_map(path, element=spec.path)
+        if pmap.kind != kind:
+            raise group.error(i, f"map {pmap.name} is a {pmap.kind} map; this element needs a {kind} map",
+                              param="map")
+        p = group.params
+        speed_map = float(p["map_speed"][i]) or None
+        line_map = float(p["map_line"][i]) or None
+        try:
+            scalars = design_scalars(pmap, Nc=1.0, Wc=float(p["design_flow"][i]), eff=float(p["design_eff"][i]),
+                                     PR=float(p["design_PR"][i]), speed_map=speed_map, line_map=line_map,
+                                     element=spec.path)
+        except InputError as exc:
+            raise group.error(i, exc.message.split(": ", 1)[-1], param="design_flow") from None
+        key = (str(path), scalars)
+        by_key.setdefault(key, []).append(i)
+        scaled[key] = ScaledMap(pmap, scalars)
+    found = [(scaled[k], np.array(idx)) for k, idx in by_key.items()]
+    group.cache["maps"] = found
+    return found
+
+
+def evaluate_maps(group, kind: str, speed: np.ndarray, line: np.ndarray) -> dict[str, np.ndarray]:
+    """Scaled map values per instance (flow, PR, eff) and the off-map distances."""
+    n = group.n
+    out = {k: np.empty(n) for k in ("flow", "PR", "eff", "outside_speed", "outside_line")}
+    for smap, idx in scaled_maps(group, kind):
+        at = smap.evaluate(speed[idx], line[idx])
+        out["flow"][idx] = at[smap.map.flow_name]
+        out["PR"][idx] = at["PR"]
+        out["eff"][idx] = at["eff"]
+        out["outside_speed"][idx] = at.outside_speed
+        out["outside_line"][idx] = at.outside_line
+    return out

@@ -1,0 +1,100 @@
+"""Convergent-divergent exhaust nozzle with variable throat and exit areas (library/engine/nozzle_flow.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hitecc.library.engine.area_mach import Isentrope
+from hitecc.library.engine.gas import port_gas
+from hitecc.library.engine.nozzle_flow import REGIME_NAMES, nozzle_operation
+from hitecc.library.engine.transport import FLOW_EPS, pass_through
+from hitecc.model.component import Component
+from hitecc.model.declarations import Equation, Input, Output, Param, Port, Unknown
+from hitecc.model.registry import register
+
+CHOKE_BAND = 1e-3  # half-width of the C1 blend at choking, in m_unchoked/m_choked
+
+
+def choke_blend(r: np.ndarray, band: float = CHOKE_BAND) -> np.ndarray:
+    """g(r) = r below 1 - band, 1 above 1 + band, and r - (r - 1 + band)^2/(4 band) between: C1, and
+    exact outside the band (so a choked or an unchoked nozzle away from choking is not approximated)."""
+    mid = r - (r - 1.0 + band) ** 2 / (4.0 * band)
+    return np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, mid))
+
+
+def nozzle_flows(gas, Pt, Tt, far, A8, A9, p0) -> tuple[np.ndarray, np.ndarray]:
+    """(m_unchoked, m_choked): A9 (rho V) of the subsonic isentropic exit at p0 (the sonic flux once
+    p0 falls below the sonic pressure: non-decreasing in Pt/p0), and A8 (rho V)*."""
+    flow = Isentrope(gas, Tt, Pt, far)
+    p_exit = np.clip(p0, flow.p_sonic, Pt)
+    with np.errstate(divide="ignore"):
+        flux = np.where(p0 < Pt, np.exp(flow.at_pressure(p_exit).ln_flux), 0.0)
+    return A9 * flux, A8 * flow.flux_sonic
+
+
+@register("cd-nozzle")
+class CDNozzle(Component):
+    """Convergent-divergent nozzle exhausting to the ambient.
+
+    Ports: a (nozzle entry, gas path), b (the ambient: a gas-path boundary whose Pt is the ambient static
+    pressure p0). Inputs: throat_area A8 [m^2] (the actuated input: the convergent flap), exit_area A9 [m^2]
+    (the divergent flap; A9 >= A8). Unknown: m_dot [kg/s], a -> b.
+    Equation (no reverse flow; p0 >= Pt gives no flow):
+        m_dot = m_ch g(m_un / m_ch)
+    with m_ch = A8 (rho V)*(Pt, Tt, far) the choked flow, m_un = A9 (rho V)(p9 = p0) the flow of the
+    subsonic isentropic nozzle whose exit is at the ambient pressure, and g the C1 choking blend
+    (g(r) = r unchoked, 1 choked; a quadratic within 1e-3 of r = 1; exact elsewhere). Variable cp throughout.
+    Outputs from the regime model (nozzle_flow.nozzle_operation: unchoked, normal shock in the divergent part,
+    over-expanded, under-expanded): regime (0-3), thrust_gross Fg = m V9 + (p9 - p0) A9 [N], V_exit [m/s],
+    p_exit [Pa], mach_exit, mach_throat, npr (Pt/p0), shock_area_ratio (As/A8, NaN without a shock).
+    Regime margins (outputs, > 0 past the boundary as NPR rises): choke_margin, shock_exit_margin, design_margin,
+    ln(NPR / boundary NPR). They are outputs, not events: a crossing needs no mode switch (the flow law is C1).
+    Energy and composition pass to the ambient (adiabatic). Parameters: m_nominal [kg/s].
+    """
+
+    ports = {"a": Port("gaspath"), "b": Port("gaspath")}
+    params = {"m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal mass flow", strictly_positive=True)}
+    inputs = {"throat_area": Input("m^2", bounds=(0.0, None), doc="throat area A8"),
+              "exit_area": Input("m^2", bounds=(0.0, None), doc="exit area A9 (>= A8)")}
+    actuated = "throat_area"
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init="m_nominal")}
+    equations = {"flow": Equation("kg/s", "m_nominal")}
+    outputs = {"regime": Output("1", 1.0), "thrust_gross": Output("N", 1e4), "V_exit": Output("m/s", 500.0),
+               "p_exit": Output("Pa", 1e5), "mach_exit": Output("1", 1.0), "mach_throat": Output("1", 1.0),
+               "npr": Output("1", 1.0), "shock_area_ratio": Output("1", 1.0), "choke_margin": Output("1", 1.0),
+               "shock_exit_margin": Output("1", 1.0), "design_margin": Output("1", 1.0)}
+    sizing = {"peak_thrust": ("max", "thrust_gross")}
+
+    def evaluate(self, v) -> None:
+        pa, pb = v.port("a"), v.port("b")
+        A8 = v["throat_area"]
+        A9 = np.maximum(v["exit_area"], A8)
+        Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.clip(pa.far, 0.0, None), pb.Pt
+        m_un, m_ch = np.empty(v.n), np.empty(v.n)
+        for gas, sel in port_gas(v, "a"):
+            m_un[sel], m_ch[sel] = nozzle_flows(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], p0[sel])
+        m = v["m_dot"]
+        v.residual("flow", m - m_ch * choke_blend(m_un / m_ch))
+        pass_through(v, m, FLOW_EPS * v["m_nominal"])
+        want = v.ctx.want_outputs or v.group.promoted_outputs
+        if not want:
+            return
+        fields = ("regime", "thrust_gross", "V_exit", "p_exit", "mach_exit", "mach_throat", "npr",
+                  "shock_area_ratio")
+        out = {k: np.empty(v.n) for k in fields}
+        margins = {"choke": "choke_margin", "shock_at_exit": "shock_exit_margin", "design": "design_margin"}
+        events = {k: np.empty(v.n) for k in margins}
+        for gas, sel in port_gas(v, "a"):
+            op = nozzle_operation(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], np.minimum(p0[sel], Pt[sel]))
+            for k in fields:
+                out[k][sel] = getattr(op, k)
+            for k, values in op.events().items():
+                events[k][sel] = values
+        for k in fields:
+            v.output(k, out[k])
+        for k, values in events.items():
+            v.output(margins[k], values)
+
+    @staticmethod
+    def regime_name(code: float) -> str:
+        return REGIME_NAMES[int(code)]

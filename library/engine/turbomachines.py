@@ -1,0 +1,195 @@
+"""Map-based compressor (and fan) and turbine on a shaft.
+
+Corrected quantities use the sea-level standard day (P_STD = 101325 Pa, T_STD = 288.15 K) at the
+element inlet: theta = Tt_a/T_STD, delta = Pt_a/P_STD, corrected flow W sqrt(theta)/delta; the
+relative corrected speed is (omega/sqrt(theta)) / (design_speed/sqrt(design_Tt/T_STD)), 1 at the
+design point. Maps are scaled to the design values in closed form (docs/maps.md, pyCycle's
+MapScalars), so the scaled map passes exactly through (1, design_flow, design_PR, design_eff).
+Shaft torque is power omega/(omega^2 + omega_eps^2) (omega_eps = 1e-3 design_speed): power/omega
+away from rest, zero and C1 at zero speed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hitecc.library.engine.gas import P_STD, T_STD, by_section
+from hitecc.library.engine.mapped import evaluate_maps, scaled_maps
+from hitecc.library.engine.transport import FLOW_EPS, carry, work_transfer
+from hitecc.model.component import Component
+from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
+from hitecc.model.registry import register
+
+SPEED_EPS = 1e-3  # fraction of the design speed below which torque fades to zero
+
+MAP_PARAMS = {
+    "map": Param(file=True, doc="performance map: a library name (docs/maps.md) or a map file"),
+    "design_flow": Param("kg/s", bounds=(0.0, None), strictly_positive=True,
+                         doc="corrected flow at the design point"),
+    "design_PR": Param("1", bounds=(1.0, None), strictly_positive=True, doc="pressure ratio at the design point"),
+    "design_eff": Param("1", bounds=(0.0, 1.0), strictly_positive=True, doc="isentropic efficiency at design"),
+    "design_speed": Param("rad/s", bounds=(0.0, None), strictly_positive=True,
+                          doc="mechanical shaft speed at the design point"),
+    "design_Tt": Param("K", 288.15, (0.0, None), "inlet total temperature at the design point",
+                       strictly_positive=True),
+    "map_speed": Param("1", 0.0, (0.0, None), "map speed the design point sits at (0: the file's design point)"),
+    "map_line": Param("1", 0.0, (0.0, None), "map line (R-line / PR) of the design point (0: the file's)"),
+}
+
+
+def corrected(v, pa) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(relative corrected speed, theta, delta) at the inlet."""
+    theta = pa.Tt / T_STD
+    delta = pa.Pt / P_STD
+    omega = v.port("shaft").omega
+    n_design = v["design_speed"] / np.sqrt(v["design_Tt"] / T_STD)
+    return omega / np.sqrt(theta) / n_design, theta, delta
+
+
+def shaft_torque(v, power: np.ndarray) -> np.ndarray:
+    omega = v.port("shaft").omega
+    eps = SPEED_EPS * v["design_speed"]
+    return power * omega / (omega * omega + eps * eps)
+
+
+def isentropic_h(v, port: str, T1, p1, p2, far) -> np.ndarray:
+    """h at the end of the isentropic change from (T1, p1) to p2 in the gas of `port`'s node."""
+    return by_section(v, port, lambda gas, T, pa, pb, f: gas.h(gas.isentropic_T(T, pa, pb, f), f), v.n,
+                      T1, p1, p2, far)
+
+
+def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
+    """Port flows of a turbomachine: m_dot through, enthalpy gaining dh per kg, composition carried."""
+    m_eps = FLOW_EPS * v["design_flow"]
+    H_a, H_b = work_transfer(v, m, dh, m_eps)
+    _, m_fuel = carry(v, m, m_eps)
+    v.flow("a", m_dot=m, H_dot=H_a, m_fuel=m_fuel)
+    v.flow("b", m_dot=-m, H_dot=-H_b, m_fuel=-m_fuel)
+
+
+def _far(port) -> np.ndarray:
+    return np.clip(port.far, 0.0, None)
+
+
+@register("compressor")
+class Compressor(Component):
+    """Map-based compressor or fan: corrected speed and R-line give corrected flow, PR and efficiency.
+
+    Ports: a (inlet), b (outlet): gas path; shaft (rotational). Unknowns: m_dot [kg/s] (a -> b) and
+    rline, the map's auxiliary coordinate (1 at surge, growing towards choke).
+    Equations, with the scaled map Wc(Nc, rline), PR(Nc, rline), eff(Nc, rline):
+      flow      m_dot = Wc delta / sqrt(theta)
+      pressure  Pt_b = PR Pt_a
+    Energy: h_b = h_a + (h_is - h_a)/eff with h_is = h(T_is, far_a), T_is the isentropic end
+    temperature at PR Pt_a (variable cp: s(T_is, PR Pt_a) = s(Tt_a, Pt_a)); composition passes unchanged.
+    Port flows: a: m_dot, m_dot h_a, m_dot x_a; b: the negatives with h_b. Shaft: torque = power/omega
+    into the compressor, power = m_dot (h_b - h_a).
+    Parameters: map, design_flow, design_PR, design_eff, design_speed, design_Tt, map_speed,
+    map_line (see the module docstring and docs/engine.md).
+    Outputs: Nc (relative corrected speed), Wc [kg/s], PR, eff, surge_margin (pyCycle SMN as a fraction,
+    at constant corrected speed), power [W], torque [N*m], off_map_speed, off_map_line (distance beyond the
+    map table, 0 on it; extrapolated linearly).
+    """
+
+    map_kind = "compressor"
+    ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
+    params = dict(MAP_PARAMS)
+    unknowns = {"m_dot": Unknown("kg/s", "design_flow", init="design_flow"), "rline": Unknown("1", 1.0, init=2.0)}
+    equations = {"flow": Equation("kg/s", "design_flow"), "pressure": Equation("Pa", 1e5)}
+    outputs = {"Nc": Output("1", 1.0), "Wc": Output("kg/s", "design_flow"), "PR": Output("1", 1.0),
+               "eff": Output("1", 1.0), "surge_margin": Output("1", 0.1), "power": Output("W", 1e6),
+               "torque": Output("N*m", 1e3), "off_map_speed": Output("1", 0.1), "off_map_line": Output("1", 0.1)}
+    sizing = {"min_surge_margin": ("min", "surge_margin"), "peak_power": ("max_abs", "power")}
+
+    @classmethod
+    def validate(cls, group) -> None:
+        scaled_maps(group, cls.map_kind)
+
+    def evaluate(self, v) -> None:
+        pa, pb = v.port("a"), v.port("b")
+        Nc, theta, delta = corrected(v, pa)
+        rline = v["rline"]
+        at = evaluate_maps(v.group, self.map_kind, Nc, rline)
+        m = v["m_dot"]
+        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
+        v.residual("pressure", pb.Pt - at["PR"] * pa.Pt)
+        far = _far(pa)
+        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, at["PR"] * pa.Pt, far)
+        h_out = pa.h + (h_is - pa.h) / at["eff"]
+        power = m * (h_out - pa.h)
+        torque = shaft_torque(v, power)
+        flow_through(v, m, h_out - pa.h)
+        v.flow("shaft", torque=torque)
+        if v.ctx.want_outputs or v.group.promoted_outputs:
+            wc = m * np.sqrt(theta) / delta
+            sm = np.empty(v.n)
+            for smap, idx in scaled_maps(v.group, self.map_kind):
+                sm[idx] = smap.surge_margin(Nc[idx], wc[idx], at["PR"][idx])
+            v.output("Nc", Nc)
+            v.output("Wc", wc)
+            v.output("PR", at["PR"])
+            v.output("eff", at["eff"])
+            v.output("surge_margin", sm)
+            v.output("power", power)
+            v.output("torque", torque)
+            v.output("off_map_speed", at["outside_speed"])
+            v.output("off_map_line", at["outside_line"])
+
+
+@register("turbine")
+class Turbine(Component):
+    """Map-based turbine: corrected speed and expansion ratio give the flow parameter and efficiency.
+
+    Ports: a (inlet), b (outlet): gas path; shaft (rotational). Unknowns: m_dot [kg/s] (a -> b) and
+    pr_map, the map's expansion-ratio coordinate (unscaled), PR = 1 + s_PR (pr_map - 1).
+    Equations, with the scaled map Wp(Np, pr_map), eff(Np, pr_map):
+      flow      m_dot = Wp delta / sqrt(theta)
+      pressure  Pt_a = PR Pt_b
+    Energy: h_b = h_a - eff (h_a - h_is), h_is = h(T_is, far_a) at Pt_a/PR. Shaft: the turbine gives
+    torque = mech_eff power/omega to the shaft (negative torque into the element), power = m_dot (h_a - h_b);
+    mech_eff is Mattingly's mechanical efficiency (the fraction of the turbine work reaching the shaft).
+    Parameters: map, design_flow, design_PR, design_eff, design_speed, design_Tt, map_speed, map_line
+    (docs/engine.md), mech_eff.
+    Outputs: Np (relative corrected speed), Wp [kg/s], PR, eff, power [W] (to the gas, before mech_eff),
+    torque [N*m] (to the shaft), off_map_speed, off_map_line.
+    """
+
+    map_kind = "turbine"
+    ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
+    params = {**MAP_PARAMS, "mech_eff": Param("1", 1.0, (0.0, 1.0), "mechanical efficiency of the spool",
+                                              strictly_positive=True)}
+    unknowns = {"m_dot": Unknown("kg/s", "design_flow", init="design_flow"), "pr_map": Unknown("1", 1.0, init=4.0)}
+    equations = {"flow": Equation("kg/s", "design_flow"), "pressure": Equation("Pa", 1e5)}
+    outputs = {"Np": Output("1", 1.0), "Wp": Output("kg/s", "design_flow"), "PR": Output("1", 1.0),
+               "eff": Output("1", 1.0), "power": Output("W", 1e6), "torque": Output("N*m", 1e3),
+               "off_map_speed": Output("1", 0.1), "off_map_line": Output("1", 0.1)}
+    sizing = {"peak_power": ("max_abs", "power")}
+
+    @classmethod
+    def validate(cls, group) -> None:
+        scaled_maps(group, cls.map_kind)
+
+    def evaluate(self, v) -> None:
+        pa, pb = v.port("a"), v.port("b")
+        Np, theta, delta = corrected(v, pa)
+        line = v["pr_map"]
+        at = evaluate_maps(v.group, self.map_kind, Np, line)
+        m = v["m_dot"]
+        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
+        v.residual("pressure", pa.Pt - at["PR"] * pb.Pt)
+        far = _far(pa)
+        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, pa.Pt / at["PR"], far)
+        h_out = pa.h - at["eff"] * (pa.h - h_is)
+        power = m * (pa.h - h_out)
+        torque = v["mech_eff"] * shaft_torque(v, power)
+        flow_through(v, m, h_out - pa.h)
+        v.flow("shaft", torque=-torque)
+        if v.ctx.want_outputs or v.group.promoted_outputs:
+            v.output("Np", Np)
+            v.output("Wp", m * np.sqrt(theta) / delta)
+            v.output("PR", at["PR"])
+            v.output("eff", at["eff"])
+            v.output("power", power)
+            v.output("torque", torque)
+            v.output("off_map_speed", at["outside_speed"])
+            v.output("off_map_line", at["outside_line"])
