@@ -145,7 +145,7 @@ def param_schema(decl: Param, signal: bool = False) -> dict:
     elif decl.vector:
         body = {"anyOf": [{"type": "array", "minItems": 1, "items": _ref("number")}, _ref("parameter-ref")]}
     elif decl.file:
-        body = {"anyOf": [{"type": "string", "minLength": 1}, _ref("parameter-ref")]}
+        body = {"anyOf": [{"type": "string"}, _ref("parameter-ref")]}
     else:
         body = _number_schema(decl.bounds, decl.strictly_positive)
         body = dict(body) if "anyOf" in body else {"anyOf": [body]}

@@ -34,18 +34,19 @@ class ColouredFD:
         self.entries = [np.flatnonzero(entry_colour == c) for c in range(self.n_colours)]
         self.columns = [np.flatnonzero(self.colour == c) for c in range(self.n_colours)]
 
-    def compute(self, f, x0: np.ndarray, f0: np.ndarray, scale: np.ndarray) -> sp.csc_matrix:
-        """dF/dx at x0 where f(x) evaluates the residual; f0 = f(x0)."""
+    def compute(self, f, x0: np.ndarray, f0: np.ndarray, scale: np.ndarray, by_colour: bool = False) -> sp.csc_matrix:
+        """dF/dx at x0 where f(x) evaluates the residual; f0 = f(x0). With `by_colour`, f(x, c) is
+        told the colour c whose columns x perturbs (a partial evaluation may use it)."""
         data = np.zeros(len(self.rows))
         delta_all = SQRT_EPS * np.maximum(np.abs(x0), scale)
-        for cols, entries in zip(self.columns, self.entries, strict=True):
+        for c, (cols, entries) in enumerate(zip(self.columns, self.entries, strict=True)):
             delta = np.zeros_like(x0)
             delta[cols] = delta_all[cols]
             try:
-                fp = f(x0 + delta)
+                fp = f(x0 + delta, c) if by_colour else f(x0 + delta)
             except DomainError:
                 delta = -delta
-                fp = f(x0 + delta)
+                fp = f(x0 + delta, c) if by_colour else f(x0 + delta)
             r = self.rows[entries]
             data[entries] = (fp[r] - f0[r]) / delta[self.cols[entries]]
         jac = self.template.copy()

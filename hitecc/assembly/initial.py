@@ -59,7 +59,7 @@ def initial_state(layout) -> np.ndarray:
             if group.kind == "node":
                 for key, iname in group.cls.boundary_keys.items():
                     ref = spec.inputs.get(iname)
-                    if ref is not None and ref.kind == "const" and key not in init:
+                    if ref is not None and ref.kind == "const" and key not in init and key in group.unknown_idx:
                         init[key] = ref.value
                 # the across variables first, so derived keys (T -> h) see the right pressure
                 init = dict(sorted(init.items(), key=lambda kv: kv[0] not in group.unknown_idx))

@@ -14,6 +14,7 @@ import scipy.sparse as sp
 
 from hitecc.assembly.fdjac import ColouredFD
 from hitecc.assembly.layout import Layout
+from hitecc.assembly.partial import PartialEvaluator
 from hitecc.assembly.pattern import build_pattern
 from hitecc.assembly.sampled import group_unknowns, is_due, sample_times, sample_update
 from hitecc.assembly.view import EvalContext, View
@@ -80,6 +81,9 @@ class System:
         self._event_property_groups = [g for g in self.node_groups if g.domain in event_domains]
         self._last_events = None  # (t, y, yd, discrete state, events) of the last `residual` call
         self._switched_groups = [g for g in layout.groups if len(g.cls.modes) > 1]
+        # finite-difference columns re-evaluate only what they reach (hitecc.assembly.partial)
+        self.partial_jacobians = True
+        self._partial_evaluator = None
 
     def _set_unknown_attributes(self) -> None:
         for group in self.layout.groups:
@@ -103,9 +107,12 @@ class System:
 
     # -- evaluation ---------------------------------------------------------
     def evaluate(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False,
-                 want_outputs: bool = True) -> EvalContext:
+                 want_outputs: bool = True, log_flows: bool = False) -> EvalContext:
+        """One full evaluation; `log_flows` keeps each group's port flows (a base for partial ones)."""
         self.residual_evaluations += 1
         ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
+        if log_flows:
+            ctx.flow_log = {}
         for g in self.node_groups:
             g.component.properties(View(ctx, g))
         for g in self.other_groups:
@@ -192,12 +199,28 @@ class System:
             self._hold_sampled(ctx)
         return ctx.events
 
+    def _partial(self):
+        if self._partial_evaluator is None:
+            self._partial_evaluator = PartialEvaluator(self)
+        return self._partial_evaluator
+
     def jacobians(self, t: float, y: np.ndarray, yd: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-        """(dF/dy, dF/dyd) by coloured finite differences."""
+        """(dF/dy, dF/dyd) by coloured finite differences (each colour re-evaluating only the groups
+        its columns reach, unless `partial_jacobians` is off: hitecc.assembly.partial)."""
         self.jacobian_evaluations += 1
-        r0 = self.residual(t, y, yd)
-        jy = self.fd_full.compute(lambda x: self.residual(t, x, yd), y, r0, self.scale)
-        jyd = self.fd_diff.compute(lambda x: self.residual(t, y, x), yd, r0, self.scale)
+        if not self.partial_jacobians:
+            r0 = self.residual(t, y, yd)
+            jy = self.fd_full.compute(lambda x: self.residual(t, x, yd), y, r0, self.scale)
+            jyd = self.fd_diff.compute(lambda x: self.residual(t, y, x), yd, r0, self.scale)
+            return jy, jyd
+        pe = self._partial()
+        base = self.evaluate(t, y, yd, want_outputs=False, log_flows=True)
+        moved, still = np.ones(self.n, bool), np.zeros(self.n, bool)
+        fy, fyd = self.fd_full, self.fd_diff
+        jy = fy.compute(lambda x, c: pe.evaluate(base, pe.plan(("y", c), fy.columns[c], moved), x, yd),
+                        y, base.r, self.scale, by_colour=True)
+        jyd = fyd.compute(lambda x, c: pe.evaluate(base, pe.plan(("yd", c), fyd.columns[c], still), y, x),
+                          yd, base.r, self.scale, by_colour=True)
         return jy, jyd
 
     def mixed_jacobian(self, t: float, y: np.ndarray, yd: np.ndarray, use_yd: np.ndarray) -> sp.csc_matrix:
@@ -205,10 +228,23 @@ class System:
         self.jacobian_evaluations += 1
         z0 = np.where(use_yd, yd, y)
 
-        def f(z):
-            return self.residual(t, np.where(use_yd, y, z), np.where(use_yd, z, yd))
+        if not self.partial_jacobians:
+            def f(z):
+                return self.residual(t, np.where(use_yd, y, z), np.where(use_yd, z, yd))
 
-        return self.fd_full.compute(f, z0, f(z0), self.scale)
+            return self.fd_full.compute(f, z0, f(z0), self.scale)
+        pe = self._partial()
+        y0, yd0 = np.where(use_yd, y, z0), np.where(use_yd, z0, yd)
+        base = self.evaluate(t, y0, yd0, want_outputs=False, log_flows=True)
+        moves = ~np.asarray(use_yd, dtype=bool)
+        key = moves.tobytes()
+        fd = self.fd_full
+
+        def fc(z, c):
+            return pe.evaluate(base, pe.plan((key, c), fd.columns[c], moves), np.where(use_yd, y0, z),
+                               np.where(use_yd, z, yd0))
+
+        return fd.compute(fc, z0, base.r, self.scale, by_colour=True)
 
     # -- events -------------------------------------------------------------
     def event_values(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:

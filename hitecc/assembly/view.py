@@ -21,8 +21,7 @@ class EvalContext:
         self.y = y
         self.yd = yd
         self.r = np.zeros(layout.n_equations)
-        self.inflow = {d: {name: np.zeros(n) for name in layout.domains[d].through_names()}
-                       for d, n in layout.domain_sizes.items()}
+        self.inflow = self._fresh_inflow()
         self.props: dict[str, dict[str, np.ndarray]] = {d: {} for d in layout.domain_sizes}
         self.outputs: dict[int, dict[str, np.ndarray]] = {}
         # schedules are functions of t alone: the evaluations at one time (a Jacobian's columns) share them
@@ -37,6 +36,39 @@ class EvalContext:
         self.events = np.full(layout.n_events, -1.0) if want_events else None
         # Inside Newton only promoted outputs are needed; the rest are for recording.
         self.want_outputs = want_outputs
+        # gid -> that group's port-flow contributions in call order (when a partial evaluation will
+        # be derived from this one: hitecc.assembly.partial)
+        self.flow_log: dict[int, list] | None = None
+
+    def _fresh_inflow(self) -> dict[str, dict[str, np.ndarray]]:
+        layout = self.layout
+        return {d: {name: np.zeros(n) for name in layout.domains[d].through_names()}
+                for d, n in layout.domain_sizes.items()}
+
+    @classmethod
+    def derived(cls, base: EvalContext, y: np.ndarray, yd: np.ndarray, fresh_props, fresh_outputs) -> EvalContext:
+        """A context at (base.t, y, yd) that starts from `base`'s results: its residual, the node
+        properties of every domain not in `fresh_props` and the outputs of every group not in
+        `fresh_outputs` (gids; those start as copies). No events, no recording outputs."""
+        ctx = cls.__new__(cls)
+        ctx.layout = base.layout
+        ctx.t = base.t
+        ctx.y = y
+        ctx.yd = yd
+        ctx.r = base.r.copy()
+        ctx.inflow = base._fresh_inflow()
+        ctx.props = {d: ({} if d in fresh_props else props) for d, props in base.props.items()}
+        outputs = dict(base.outputs)
+        for gid in fresh_outputs:
+            if gid in outputs:
+                outputs[gid] = dict(outputs[gid])
+        ctx.outputs = outputs
+        ctx.schedule_values = base.schedule_values
+        ctx.mode_values = base.mode_values
+        ctx.events = None
+        ctx.want_outputs = False
+        ctx.flow_log = {}
+        return ctx
 
 
 class PortView:
@@ -151,16 +183,30 @@ class View:
         unique = g.port_unique.get(port)
         if unique is None:
             unique = g.port_unique[port] = len(np.unique(nodes)) == len(nodes)
+        log = self.ctx.flow_log
+        if log is not None:
+            log = log.setdefault(g.gid, [])
         if unique:  # each node once: a scatter-add, the same sums as the bincount below
             for name, values in through.items():
                 inflow[name][nodes] += values
+                if log is not None:
+                    log.append((g.port_domain[port], name, nodes, values))
             return
         size = self.ctx.layout.domain_sizes[g.port_domain[port]]
         for name, values in through.items():
             values = np.asarray(values, dtype=float)
             if values.ndim == 0:
                 values = np.full(self.n, float(values))
-            inflow[name] += np.bincount(nodes, weights=values, minlength=size)
+            summed = np.bincount(nodes, weights=values, minlength=size)
+            inflow[name] += summed
+            if log is not None:
+                log.append((g.port_domain[port], name, None, summed))
+
+    @property
+    def outputs_wanted(self) -> bool:
+        """Whether `output` keeps anything in this evaluation (recording, or outputs other blocks
+        read): a kernel may skip computing outputs nobody will see."""
+        return self.ctx.want_outputs or bool(self.group.promoted_outputs)
 
     def output(self, name: str, values) -> None:
         g = self.group

@@ -41,7 +41,7 @@ NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "control"
 ELEMENT_KEYS = ("type", "ports", "init", "trim", "control", "description")
 CONTROL_KEYS = ("type", "actuates", "init", "trim", "sampled", "description")
 STORAGE_MODEL = {"liquid": "liquid-volume", "gas": "gas-volume", "thermal": "thermal-capacity",
-                 "rotational": "rotational-inertia", "hydraulic": "hydraulic-volume"}
+                 "rotational": "rotational-inertia", "hydraulic": "hydraulic-volume", "gaspath": "gaspath-volume"}
 SOLVER_KEYS = {"rtol": "1", "atol": "1", "dt_min": "s", "dt_max": "s", "dt_initial": "s", "t_end": "s",
                "output_interval": "s", "max_order": "1", "newton_tol": "1", "newton_max_iter": "1",
                "event_tol": "s", "transient": None}

@@ -47,6 +47,7 @@ LIBRARY_MODULES = (
     "hitecc.library.engine.burner",
     "hitecc.library.engine.metering",
     "hitecc.library.engine.nozzle",
+    "hitecc.library.engine.flight",
 )
 
 

@@ -138,7 +138,9 @@ def algebraic_rates(system, t: float, y: np.ndarray, yd: np.ndarray, dt: float |
         return yd
     dt = 1e-5 * max(1.0, abs(t)) if dt is None else dt
     # both ends to a tight tolerance: the difference quotient divides Newton's error by dt
-    tight = NewtonOptions(tol=1e-13, max_iter=(options or NewtonOptions()).max_iter)
+    # few iterations: from a converged state Newton needs one or two, and where round-off (an element's
+    # own inner iteration) keeps 1e-13 out of reach more iterations only cost Jacobians
+    tight = NewtonOptions(tol=1e-13, max_iter=min(RATE_MAX_ITER, (options or NewtonOptions()).max_iter))
     lu_cache = {} if lu_cache is None else lu_cache
     try:
         # no continuation fallback: these rates only improve the first predictor, and a tolerance of
@@ -149,6 +151,9 @@ def algebraic_rates(system, t: float, y: np.ndarray, yd: np.ndarray, dt: float |
     except SolverError:
         return yd  # not worth failing for: the integrator copes with zero slopes, only slower
     return np.where(algebraic, (y1 - y0) / dt, yd)
+
+
+RATE_MAX_ITER = 6
 
 
 def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,

@@ -121,6 +121,22 @@ class Isentrope:
         p = np.minimum(_f(p), self.pt)
         return self.at(self.gas.T_from_s(self.st, p, self.far, T_guess=self.Tt * (p / self.pt) ** 0.25))
 
+    def _guess(self, area_ratio, u_target, branch):
+        """ln T of the perfect gas at gamma(T*): near sonic from the slope of u, else by fixed-point
+        iteration of eq. 5.20 (contracting on each branch away from M = 1)."""
+        g = self.gamma_sonic
+        near_sonic = self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0)))
+        e = (g + 1.0) / (2.0 * (g - 1.0))
+        ar = np.maximum(area_ratio, 1.0)
+        M = np.full(ar.shape, 0.3 if branch == SUBSONIC else 2.5)
+        for _ in range(6):
+            if branch == SUBSONIC:
+                M = (2.0 / (g + 1.0) * (1.0 + 0.5 * (g - 1.0) * M * M)) ** e / ar
+            else:
+                M = np.sqrt(np.maximum(2.0 / (g - 1.0) * (0.5 * (g + 1.0) * (ar * M) ** (1.0 / e) - 1.0), 1.0))
+        far_from_sonic = self.T_sonic * 0.5 * (g + 1.0) / (1.0 + 0.5 * (g - 1.0) * M * M)
+        return np.log(np.where(ar < 1.1, near_sonic, far_from_sonic))
+
     def at_area_ratio(self, area_ratio, branch: str) -> IsentropicState:
         """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic")."""
         check_branch(branch)
@@ -131,8 +147,7 @@ class Isentrope:
         sign = 1.0 if branch == SUBSONIC else -1.0
         u_target = sign * np.sqrt(np.log(np.maximum(area_ratio, 1.0)))
         x_sonic = np.log(self.T_sonic)
-        g = self.gamma_sonic
-        x0 = x_sonic + u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0))  # perfect-gas slope at the sonic point
+        x0 = self._guess(area_ratio, u_target, branch)
         if branch == SUBSONIC:
             lo, hi = x_sonic, np.log(self.Tt)
         else:

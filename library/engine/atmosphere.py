@@ -25,8 +25,9 @@ nasa-frozen dry air has R = 287.05 J/(kg K), the perfect gas cp (gamma - 1)/gamm
 (Tt0, Pt0) from the gas model's own total/static relation, so the engine sees totals consistent
 with its own thermodynamics.
 
-Altitudes outside 0-86 km, non-positive pressures or Mach numbers are an InputError (the flight
-condition is user input; nothing here is iterated by Newton).
+Altitudes outside 0-86 km, non-positive pressures, negative Mach numbers (and Mach 0 on a
+constant-q trajectory) are an InputError (the flight condition is user input; nothing here is
+iterated by Newton).
 """
 
 from __future__ import annotations
@@ -155,11 +156,13 @@ def altitude_from_pressure(p):
     return _out(np.clip(Z, 0.0, Z_MAX))  # the clip only removes round-off at the two ends
 
 
-def _check_mach(mach):
+def _check_mach(mach, allow_zero=False):
     mach = np.asarray(mach, dtype=float)
-    if np.any(~(mach > 0.0)):
-        raise InputError(f"flight Mach number {np.ravel(mach)[np.ravel(~(mach > 0.0))][0]:g} must be positive",
-                         allowed="mach > 0")
+    bad = ~(mach >= 0.0) if allow_zero else ~(mach > 0.0)
+    if np.any(bad):
+        raise InputError(f"flight Mach number {np.ravel(mach)[np.ravel(bad)][0]:g} must be "
+                         + ("non-negative" if allow_zero else "positive"),
+                         allowed="mach >= 0" if allow_zero else "mach > 0")
     return mach
 
 
@@ -184,12 +187,12 @@ def constant_q_altitude(q, mach, gamma=GAMMA_AIR):
 
 
 def freestream(gas, altitude, mach) -> Freestream:
-    """Ambient state at `altitude` [m] and the free stream at flight Mach `mach` (> 0).
+    """Ambient state at `altitude` [m] and the free stream at flight Mach `mach` (>= 0; 0 is a static test).
 
     V0 = M sqrt(gamma(T0) R T0) with the gas model at far = 0 (for the two-gas model pass the
     cold section); (Tt0, Pt0) = gas.total_from_static(T0, p0, M, 0).
     """
-    mach = _check_mach(mach)
+    mach = _check_mach(mach, allow_zero=True)
     atm = us76(altitude)
     T0, p0, mach = np.broadcast_arrays(np.asarray(atm.T), np.asarray(atm.p), mach)
     rho0 = np.broadcast_to(np.asarray(atm.rho), T0.shape)

@@ -18,7 +18,7 @@ trivial root X = 1 analytically, so weak shocks stay well conditioned), leaves
 
 cp_mean = (h(T2) - h(T1)) / (T2 - T1) (3-point Gauss-Legendre mean of cp when |T2 - T1| < 1e-3 T1,
 exact for the NASA quartic cp). F is linear in X for a perfect gas (the closed form) and nearly
-so otherwise; it is solved by bracketed Newton (slope with cp_mean frozen) on 1/(gamma1 M1^2) < X < 1
+so otherwise; it is solved by bracketed Newton (3-4 steps) on 1/(gamma1 M1^2) < X < 1
 (T2 > T1 to no change). The total-pressure ratio follows from the entropy rise at the common
 total enthalpy: pt2/pt1 = exp(-(s(T2, p2) - s(T1, p1)) / R).
 
@@ -93,8 +93,13 @@ def shock_from_upstream(gas, far, T1, p1, V1) -> ShockJump:
 
     def residual(X):
         T2, cp_mean = state(X)
-        F = cp_mean * (G * V1 * X - p1) / (rho1 * R) - 0.5 * V1 * V1 * (1.0 + X)
-        slope = cp_mean * G * V1 / (rho1 * R) - 0.5 * V1 * V1
+        work = (G * V1 * X - p1) / (rho1 * R)  # (T2 - T1) / (1 - X)
+        F = cp_mean * work - 0.5 * V1 * V1 * (1.0 + X)
+        dT = T2 - T1
+        with np.errstate(divide="ignore", invalid="ignore"):  # d cp_mean / d T2, 0 where T2 = T1
+            dcp_dT2 = np.where(dT != 0.0, (gas.cp(T2, far) - cp_mean) / np.where(dT != 0.0, dT, 1.0), 0.0)
+        dT2_dX = (-(G * V1 * X - p1) + (1.0 - X) * G * V1) / (rho1 * R)
+        slope = dcp_dT2 * dT2_dX * work + cp_mean * G * V1 / (rho1 * R) - 0.5 * V1 * V1
         return np.where(shocked, F, 0.0), np.where(shocked, slope, 1.0)
 
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -35,27 +35,32 @@ Smoothness, for an element that solves for the flow (docs/element-rules.md):
   choking. An element keeping M8 in [0, 1] as its unknown (subsonic branch up to the sonic throat)
   with the exit-pressure condition p9(M8) = p0 while unchoked and M8 = 1 once choked is smooth in
   its unknown, and switches by the `choke` event.
-- m and Fg are continuous at every boundary. At the shock-at-exit boundary the exit state jumps
-  (p9 from p_shock to p_sup, M9 from subsonic to supersonic) but m V + p A is conserved across a
-  normal shock in constant area, so Fg is continuous there; its slope dFg/dp0 changes (-A9 on the
-  supersonic side). The over/under-expanded boundary changes nothing inside the nozzle: every
-  output is smooth across it (the regime code alone changes).
+- m and Fg are continuous at every boundary, but only C0 at choking and at the shock-at-exit
+  boundary (for A9/A8 = 1.5, gamma 1.4, dFg/dp0 goes from -1.8 A9 to -0.24 A9 at choking and from
+  -0.45 A9 to -A9 at the shock-at-exit boundary). There the exit state jumps (p9 from p_shock to
+  p_sup, M9 from subsonic to supersonic), but m V + p A is conserved across a normal shock in
+  constant area, so Fg does not. The over/under-expanded boundary changes nothing inside the
+  nozzle: every output is smooth across it (only the regime code changes).
+  A C1 alternative without an unknown: m = A8 (rho V)* g(r) with r = A9 (rho V)(p0)/(A8 (rho V)*)
+  the unchoked-isentropic flow ratio (r = 1 exactly at choking) and g a C1 blend of min(r, 1).
 - Event functions (smooth scalars of the inputs, rising through zero as NPR increases past the
-  boundary), `NozzleOperation.events()`:
+  boundary), `NozzleOperation.events()`, or from `regime_boundaries(gas, Tt, far, A9/A8)` alone:
       choke          ln(NPR / npr_choke)
       shock_at_exit  ln(NPR / npr_shock_at_exit)
       design         ln(NPR / npr_design)
   (equivalently ln(p_boundary / p0)); with A9 = A8 the three coincide.
 
-Not modelled: reverse flow (p0 >= Pt gives m = 0), separation of an over-expanded jet from the
-flap (the 1-D normal-shock model moves the shock inside for all NPR below npr_shock_at_exit; real
-nozzles separate earlier, Summerfield's criterion p_wall ~ 0.4 p0), boundary layers, nozzle
-thrust or discharge coefficients, and the equilibrium gas model (InputError).
+Not modelled: reverse flow (p0 >= Pt gives m = 0, p9 = p0, Fg = 0); separation of an
+over-expanded jet from the flap (the 1-D model puts a normal shock inside for every NPR below
+npr_shock_at_exit; real nozzles separate first, at a wall pressure of roughly 0.25-0.4 p0,
+Summerfield's criterion); boundary layers; thrust and discharge coefficients; the equilibrium gas
+model (InputError).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -113,6 +118,27 @@ class NozzleOperation:
                 "design": np.log(self.npr / self.npr_design)}
 
 
+class RegimeBoundaries(NamedTuple):
+    """Pt/p0 at which the throat chokes, the shock reaches the exit plane, and p9 = p0 (design)."""
+
+    npr_choke: np.ndarray
+    npr_shock_at_exit: np.ndarray
+    npr_design: np.ndarray
+
+
+def regime_boundaries(gas, Tt, far, area_ratio, Pt=1.0e5) -> RegimeBoundaries:
+    """The three boundary pressure ratios for exit/throat area ratio A9/A8 (>= 1) at totals (Tt, far).
+
+    For a frozen gas they do not depend on Pt (the argument only sets the pressure level of the
+    intermediate states); this is what an element's event functions need without a full solve.
+    """
+    flow = Isentrope(gas, Tt, np.broadcast_to(_f(Pt), np.broadcast_shapes(np.shape(Tt), np.shape(area_ratio))), far)
+    ratio = np.maximum(np.broadcast_to(_f(area_ratio), flow.Tt.shape), 1.0)
+    sub, sup = flow.at_area_ratio(ratio, SUBSONIC), flow.at_area_ratio(ratio, SUPERSONIC)
+    behind = shock_from_upstream(gas, flow.far, sup.T, sup.p, sup.V)
+    return RegimeBoundaries(_out(flow.pt / sub.p), _out(flow.pt / behind.p2), _out(flow.pt / sup.p))
+
+
 def _check_inputs(Pt, Tt, A8, A9, p0):
     for name, value in (("Pt", Pt), ("Tt", Tt), ("A8", A8), ("p0", p0)):
         if np.any(~(value > 0.0)):
@@ -163,7 +189,7 @@ def nozzle_operation(gas, Pt, Tt, far, A8, A9, p0) -> NozzleOperation:
             throat_ratio = np.where(flowing, A8[k] / A9[k] * np.exp(sub.ln_flux_sonic - e9.ln_flux), 1.0)
         mach8 = sub.at_area_ratio(np.maximum(throat_ratio, 1.0), SUBSONIC).mach
         mach_throat[k] = np.where(flowing, mach8, 0.0)
-        mach_exit[k], p_exit[k] = np.where(flowing, e9.mach, 0.0), np.minimum(p0[k], Pt[k])
+        mach_exit[k], p_exit[k] = np.where(flowing, e9.mach, 0.0), p0[k]  # no flow: the exit is at p0
         T_exit[k], V_exit[k] = np.where(flowing, e9.T, Tt[k]), np.where(flowing, e9.V, 0.0)
 
     k = regime == SHOCK_INSIDE
@@ -312,5 +338,5 @@ def _shock_station(op, x, area, area_of_x, A8, shape):
     return x_shock
 
 
-__all__ = ["REGIME_NAMES", "FlapPressure", "NozzleOperation", "area_ratio_mach", "flap_pressure",
-           "nozzle_operation", "normal_shock"]
+__all__ = ["REGIME_NAMES", "FlapPressure", "NozzleOperation", "RegimeBoundaries", "area_ratio_mach",
+           "flap_pressure", "normal_shock", "nozzle_operation", "regime_boundaries"]

@@ -69,9 +69,8 @@ def illinois(residual, lo, hi, r_lo, r_hi, tol: float = TOL, max_iter: int = MAX
         crossed = fc * fb < 0.0
         a, fa = np.where(crossed, b, a), np.where(crossed, fb, 0.5 * fa)  # Illinois: halve the stale end
         b, fb = np.where(done, b, c), np.where(done, fb, fc)
-        step = np.abs(c - x)
         x = np.where(done, x, c)
-        done = done | (fc == 0.0) | (np.abs(b - a) <= tol * (1.0 + np.abs(b))) | (step <= 0.1 * tol * (1.0 + np.abs(c)))
+        done = done | (fc == 0.0) | (np.abs(b - a) <= tol * (1.0 + np.abs(b)))  # a small step alone is no proof
     if done.all():
         return x
     raise DomainError(f"{what}: Illinois iteration did not converge at {int(np.count_nonzero(~done))} point(s)")

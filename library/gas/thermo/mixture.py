@@ -34,6 +34,10 @@ from .species import R_UNIVERSAL, Species, load_species
 DRY_AIR_MOLE_FRACTIONS = {"N2": 0.78084, "O2": 0.209476, "Ar": 0.00934, "CO2": 0.000314}
 
 
+ARRAY_MEMO_SIZE = 256  # far arrays up to this size are memoised (node and element arrays)
+ARRAY_MEMO_ENTRIES = 64
+
+
 @dataclass(frozen=True)
 class Fuel:
     """A fuel by its gas-phase species (and liquid species, when the data has one)."""
@@ -120,6 +124,9 @@ class FrozenMixture:
         self.T_min_air = max(s.breaks[0] for s in self.species[:4])
         self.T_max = min(s.breaks[-1] for s in self.species)
         self._scalar = {}  # far -> (coeffs, R, mixing entropy): a component calls with the same far again and again
+        # the same for small far arrays (a network's nodes): one residual evaluation asks for the
+        # coefficients of the same far array dozens of times (h, cp, s, R inside every Newton inversion)
+        self._arrays: dict[bytes, dict] = {}
 
     def _scalar_state(self, far: float):
         state = self._scalar.get(far)
@@ -130,6 +137,22 @@ class FrozenMixture:
             state = (self._coeffs(f), self._R(f), self._mixing_entropy(f))
             self._scalar[far] = state
         return state
+
+    def _array_memo(self, far, what: str, compute):
+        far = np.asarray(far, dtype=float)
+        if far.size > ARRAY_MEMO_SIZE:
+            return compute(far)
+        key = far.tobytes() + bytes(str(far.shape), "ascii")
+        entry = self._arrays.get(key)
+        if entry is None:
+            if len(self._arrays) >= ARRAY_MEMO_ENTRIES:
+                self._arrays.clear()
+            entry = self._arrays[key] = {}
+        value = entry.get(what)
+        if value is None:
+            value = entry[what] = compute(far)
+            value.flags.writeable = False  # shared between callers
+        return value
 
     def _split(self, far):
         far = np.asarray(far, dtype=float)
@@ -151,7 +174,7 @@ class FrozenMixture:
         """Specific gas constant R_u sum Y_i / M_i, J/(kg K)."""
         if np.ndim(far) == 0:
             return self._scalar_state(float(far))[1]
-        return self._R(far)
+        return self._array_memo(far, "R", self._R)
 
     def _R(self, far):
         return R_UNIVERSAL * (self.mass_fractions(far) @ self._inv_m)
@@ -160,7 +183,7 @@ class FrozenMixture:
         """-R sum x_i ln x_i, J/(kg K): the ideal-mixing term of the mixture entropy."""
         if np.ndim(far) == 0:
             return self._scalar_state(float(far))[2]
-        return self._mixing_entropy(far)
+        return self._array_memo(far, "s_mix", self._mixing_entropy)
 
     def _mixing_entropy(self, far):
         x = self.mole_fractions(far)
@@ -172,7 +195,7 @@ class FrozenMixture:
         """Mass-specific mixture NASA coefficients, shape far.shape + (n_ranges, 7)."""
         if np.ndim(far) == 0:
             return self._scalar_state(float(far))[0]
-        return self._coeffs(far)
+        return self._array_memo(far, "coeffs", self._coeffs)
 
     def _coeffs(self, far):
         far, burnt, unburnt = self._split(far)

@@ -319,6 +319,14 @@ GAS_MODELS = {
     "equilibrium": _make_equilibrium,
 }
 
+# The options each model takes in a network's `gas_model:` section: option -> SI unit (None: a name)
+GAS_MODEL_OPTIONS = {
+    "nasa-frozen": {"fuel": None},
+    "perfect": {"cp": "J/(kg*K)", "gamma": "1"},
+    "two-gas": {"cp_cold": "J/(kg*K)", "gamma_cold": "1", "cp_hot": "J/(kg*K)", "gamma_hot": "1"},
+    "equilibrium": {"fuel": None},
+}
+
 
 def get_gas_model(name: str, **options) -> GasModel:
     """The gas model called `name` with its options (e.g. fuel="h2", cp=1004.5, gamma=1.4)."""
@@ -331,5 +339,5 @@ def get_gas_model(name: str, **options) -> GasModel:
         raise InputError(f"gas model {name!r}: {exc}") from None
 
 
-__all__ = ["GAS_MODELS", "SECTIONS", "GasModel", "NasaFrozen", "PerfectGas", "TwoGas", "get_gas_model",
+__all__ = ["GAS_MODELS", "GAS_MODEL_OPTIONS", "SECTIONS", "GasModel", "NasaFrozen", "PerfectGas", "TwoGas", "get_gas_model",
            "resolve_fuel"]

@@ -86,7 +86,8 @@ def test_node_models_match_their_domain(kind, name, cls):
     for var in domain.across:
         assert cls.unknowns[var.name].unit == var.unit
     for key, iname in cls.boundary_keys.items():
-        assert key in domain.across_names() or key == "T"
+        # a boundary key names an across variable it fixes, or (a flight condition) an input its docstring explains
+        assert key in domain.across_names() or key == "T" or re.search(rf"\b{key}\b", own_doc(cls)), key
         assert iname in cls.inputs
     assert not cls.ports
 
