@@ -90,5 +90,5 @@ def summary_of(result, rrd: str) -> dict:
     return build_summary(network=result.network, final_values=result.final, monitors=result.monitors,
                          solver=result.solver, sim_time_s=result.sim_time_s, timing=result.timing,
                          extra={"status": result.status, "error": result.error, "rrd": rrd,
-                                "units": result.units, "sizing": result.sizing,
+                                "units": result.units, "sizing": result.sizing, "design": result.design,
                                 "events": [{"time": t, "event": e} for t, e in result.events]})

@@ -25,6 +25,7 @@ from hitecc.integrate.driver import IntegratorOptions, integrate
 from hitecc.loader.network import load_network
 from hitecc.model.network import Network
 from hitecc.observers.monitors import Monitor
+from hitecc.assembly import design
 from hitecc.record.sizing import sizing_table
 from hitecc.record.summary import Timing
 from hitecc.solve.newton import NewtonOptions, NewtonStats
@@ -120,6 +121,7 @@ class Result:
     final: dict[str, float] = field(default_factory=dict)
     step_sizes: list[float] = field(default_factory=list)  # accepted transient steps, in order
     sizing: dict = field(default_factory=dict)  # hitecc.record.sizing.sizing_table of the run
+    design: dict = field(default_factory=dict)  # the design point's varied parameters and their values
 
     def __getitem__(self, path: str) -> np.ndarray:
         try:
@@ -166,8 +168,14 @@ class Simulation:
         return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter)
 
     def trim(self, t: float = 0.0):
-        """Steady state from the initial guess; returns (y, yd)."""
-        return trim_system(self.system, t, self.system.initial_y, self.newton_options(), self.newton_stats)
+        """Steady state from the initial guess; returns (y, yd). With a `design:` section the first trim is
+        the design point; its parameters are frozen at the solved values afterwards (off-design)."""
+        y, yd = trim_system(self.system, t, self.system.initial_y, self.newton_options(), self.newton_stats)
+        if self.layout.design_active:
+            design.freeze(self.layout, y)
+            if self.network.design.conditions:  # off-design at the run's own inputs, from the design point
+                y, yd = trim_system(self.system, t, y, self.newton_options(), self.newton_stats)
+        return y, yd
 
     # -- transient ------------------------------------------------------------
     def _monitor_flags(self, ctx, t: float, sample: np.ndarray | None, sampler: Sampler) -> np.ndarray:
@@ -289,7 +297,8 @@ class Simulation:
         sizing = sizing_table(self.network, np.array(times), data, sampler.names, sampler.units)
         return Result(self.network.name, np.array(times), data, sampler.names, sampler.units,
                       [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
-                      events, final, list(istats.step_sizes) if istats is not None else [], sizing)
+                      events, final, list(istats.step_sizes) if istats is not None else [], sizing,
+                      design.summary(self.layout))
 
     def _topology(self):
         """Graph vertices (nodes and elements) and port edges for the recording."""

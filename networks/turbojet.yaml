@@ -17,7 +17,7 @@ nodes:
   st3: {domain: gaspath, init: {Pt: 814 kPa, Tt: 822 K}}
   st4: {domain: gaspath, section: hot, storage: {volume: 0.08 m^3}, init: {Pt: 781 kPa, Tt: 1600 K, far: 0.022}}
   st5: {domain: gaspath, section: hot, storage: {volume: 0.15 m^3}, init: {Pt: 310 kPa, Tt: 1330 K, far: 0.022}}
-  ambient: {domain: gaspath, boundary: {Pt: {from: nodes.fs.p_amb}, Tt: 216.65 K}}
+  ambient: {domain: gaspath, boundary: {Pt: {from: nodes.fs.p_amb}, Tt: 216.65 K}, init: {Pt: 10.9 kPa}}
   spool: {domain: rotational, storage: {inertia: 1.2 kg*m^2}, init: {omega: 12000 rpm}}
   tank: {domain: liquid, fluid: n-dodecane, boundary: {p: 50 bar, T: 300 K}}
   manifold: {domain: liquid, fluid: n-dodecane, init: {p: 8 bar, T: 300 K}}
@@ -55,8 +55,21 @@ controls:
   fuel_command: {type: max-select, a: {from: controls.accel_min.y}, b: {from: controls.decel_limit.y}, width: 0.002,
                  actuates: elements.metering.flow, init: {y: 0.2}}
   # nozzle throat area: open-loop schedule on PLA (Table 1, part power)
-  throat_schedule: {type: table-1d, u: inputs.pla, x: [0, 100], values: [0.0300, 0.0308], interpolation: linear,
-                    actuates: elements.nozzle.throat_area, init: {y: 0.0304}}
+  throat_schedule: {type: table-1d, u: inputs.pla, x: [0, 100], values: [0.975, 1.0], interpolation: linear,
+                    init: {y: 0.99}}
+  # throat area at PLA 100 (sized by the design point: the area that gives 1600 K at the design speed)
+  throat_area: {type: gain, u: {from: controls.throat_schedule.y}, gain: 0.0308, init: {y: 0.0304},
+                actuates: elements.nozzle.throat_area}
+
+design:
+  # the design point (Mach 2.5 at PLA 100): the turbine map's scalars, the nozzle throat area and the
+  # maps' corrected-speed references are solved so that the compressor sits on its map design point
+  # (R-line 2, corrected speed 1: PR 5, efficiency 0.85) with 1600 K at the turbine inlet
+  conditions: {pla: 100, mach: 2.5}
+  vary: [elements.turb.design_flow, elements.turb.design_PR, elements.comp.design_Tt, elements.turb.design_Tt,
+         controls.throat_area.gain]
+  targets: {elements.comp.rline: 2.0, elements.turb.pr_map: 6.0, elements.comp.Nc: 1.0, elements.turb.Np: 1.0,
+            nodes.st4.Tt: 1600 K}
 
 inputs:
   pla: {table: {time: [0, 1, 6, 20], value: [50, 50, 100, 100]}}
@@ -66,4 +79,4 @@ monitors:
   turbine_inlet_T: {variable: nodes.st4.Tt, max: 1700 K}
   surge: {variable: elements.comp.surge_margin, min: 0.05}
 
-solver: {t_end: 20 s, rtol: 1e-4, output_interval: 0.05 s, dt_max: 0.2 s}
+solver: {t_end: 20 s, rtol: 1e-4, output_interval: 0.1 s, dt_max: 0.5 s}

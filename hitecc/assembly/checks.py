@@ -68,6 +68,14 @@ def check_structure(system, file: str) -> None:
             f"[{_names(layout.unknown_names[j] for j in cols)}]", loc,
             allowed="each unknown determined by one equation (check for a missing boundary, or two "
                     "elements fixing the same variable)")
+    if layout.design_active:
+        # the design-point targets hold only in the first trim; the transient (and its index) sees the
+        # varied parameters frozen
+        layout.design_active = False
+        try:
+            jy_pattern, jyd_pattern = _probed_patterns(system)
+        finally:
+            layout.design_active = True
     _check_index(system, jy_pattern, jyd_pattern, eq_names, loc)
 
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hitecc.assembly import design
+
 from hitecc.assembly.graph import network_graph
 
 
@@ -67,6 +69,7 @@ def initial_state(layout) -> np.ndarray:
     _propagate_node_guesses(layout, y0, given)
     for p in layout.promotions:
         y0[p.unknown] = 0.0
+    design.initial_values(layout, y0)
     return y0
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hitecc.assembly.design import add_design
 from hitecc.assembly.groups import Group, InputSlot
 from hitecc.assembly.schedules import Schedule
 from hitecc.errors import InputError, Location, did_you_mean
@@ -110,6 +111,8 @@ class Layout:
             self._bind_inputs(group)
         self.n_component_events = self.n_events
         self._add_mode_events()
+        self.design_unknowns = add_design(self)  # the design-point solve's parameters (hitecc.assembly.design)
+        self.design_active = bool(self.design_unknowns)
         self.scale = np.concatenate(self.scale_list) if self.scale_list else np.zeros(0)
         self.residual_scale = (np.concatenate(self.residual_scale_list)
                                if self.residual_scale_list else np.zeros(0))
@@ -246,6 +249,20 @@ class Layout:
         group.promoted_outputs.add(ref.name)
         self.variables[path] = VariableRef("unknown", index=unknown, unit=decl.unit)
         return unknown
+
+    def add_unknown_and_row(self, name: str, unit: str, scale: float, owner: str, equation: str,
+                            residual_scale: float) -> tuple[int, int]:
+        """One more unknown and residual row outside any group (design-point parameters)."""
+        unknown, row = self._n_unknowns, self._n_equations
+        self._n_unknowns += 1
+        self._n_equations += 1
+        self.unknown_names.append(name)
+        self.unknown_units.append(unit)
+        self.scale_list.append(np.array([scale]))
+        self.equation_owner.append(owner)
+        self.equation_name.append(equation)
+        self.residual_scale_list.append(np.array([residual_scale]))
+        return unknown, row
 
     def _bind_inputs(self, group: Group) -> None:
         for iname, decl in group.cls.inputs.items():

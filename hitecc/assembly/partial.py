@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hitecc.assembly import design
 from hitecc.assembly.pattern import group_blocks
 from hitecc.assembly.view import EvalContext, View
 
@@ -67,6 +68,8 @@ class PartialEvaluator:
             if g.kind != "node":
                 self.port_nodes[g.gid] = {(g.port_domain[p], int(k)) for p in g.port_nodes
                                           for k in g.port_nodes[p]}
+        for d in layout.design_unknowns:  # a design-point parameter is read by its own group
+            self.col_groups[d.unknown].append(d.gid)
         self.node_of_group = {g.gid: {(g.domain, int(k)) for k in g.domain_nodes}
                               for g in system.node_groups}
         self._plans: dict = {}
@@ -105,6 +108,9 @@ class PartialEvaluator:
         """The residual at (base.t, y, yd), where y and yd differ from base's only in plan's columns."""
         system = self.system
         system.residual_evaluations += 1
+        layout = system.layout
+        if layout.design_unknowns:
+            design.apply(layout, y)
         ctx = EvalContext.derived(base, y, yd, plan.fresh_props, plan.fresh_outputs)
         for g in plan.property_groups:
             g.component.properties(View(ctx, g))
@@ -118,6 +124,8 @@ class PartialEvaluator:
             system._hold_sampled(ctx)
         for p in system.layout.promotions:
             ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
+        if layout.design_unknowns:
+            design.residuals(layout, y, ctx.r)
         return ctx.r
 
     @staticmethod

@@ -14,6 +14,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from hitecc.assembly.design import pattern_entries as design_entries
+
 
 def _stack(columns: list[np.ndarray], n: int) -> np.ndarray:
     if not columns:
@@ -92,6 +94,10 @@ def build_pattern(layout) -> sp.csc_matrix:
             inst_cols = inst_cols[inst_cols >= 0]
             all_r.append(np.full(len(inst_cols) + 1, promo.row))
             all_c.append(np.append(inst_cols, promo.unknown))
+    if layout.design_unknowns:
+        design_rows, design_cols = design_entries(layout)
+        all_r.append(design_rows)
+        all_c.append(design_cols)
     n, m = layout.n_unknowns, layout.n_equations
     rows = np.concatenate(all_r) if all_r else np.zeros(0, int)
     cols = np.concatenate(all_c) if all_c else np.zeros(0, int)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from hitecc.assembly import design
 from hitecc.assembly.fdjac import ColouredFD
 from hitecc.assembly.layout import Layout
 from hitecc.assembly.partial import PartialEvaluator
@@ -51,6 +52,7 @@ class System:
         self.lower = np.full(self.n, -np.inf)
         self.upper = np.full(self.n, np.inf)
         self._set_unknown_attributes()
+        design.set_bounds(self)
         self.carried_unknowns = np.zeros(self.n, dtype=bool)
         self.carried_rows = np.zeros(layout.n_equations, dtype=bool)
         self.carried_pairs: list[tuple[np.ndarray, np.ndarray]] = []  # (unknowns, their balance rows)
@@ -110,7 +112,11 @@ class System:
                  want_outputs: bool = True, log_flows: bool = False) -> EvalContext:
         """One full evaluation; `log_flows` keeps each group's port flows (a base for partial ones)."""
         self.residual_evaluations += 1
+        if self.layout.design_unknowns:
+            design.apply(self.layout, y)
         ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
+        if self.layout.design_unknowns:
+            ctx.schedule_values = design.hold_conditions(self.layout, ctx.schedule_values)
         if log_flows:
             ctx.flow_log = {}
         for g in self.node_groups:
@@ -123,6 +129,8 @@ class System:
             self._hold_sampled(ctx)
         for p in self.layout.promotions:
             ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
+        if self.layout.design_unknowns:
+            design.residuals(self.layout, y, ctx.r)
         return ctx
 
     def check_states(self, t: float, y: np.ndarray, yd: np.ndarray, ctx: EvalContext | None = None) -> None:
@@ -175,7 +183,7 @@ class System:
     def _discrete_state(self) -> tuple:
         """What besides (t, y, yd) the equations depend on: modes and the sampled blocks' holds."""
         return (self.layout.mode_state.tobytes(), *(g.mode.tobytes() for g in self._switched_groups),
-                self.hold, self.held.tobytes() if self.hold else b"")
+                self.hold, self.held.tobytes() if self.hold else b"", getattr(self.layout, "design_active", False))
 
     def _component_events(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """The component event functions at (t, y, yd): those of the last `residual` call if it was
@@ -187,7 +195,7 @@ class System:
         if (last is not None and last[0] == float(t) and np.array_equal(last[1], y) and np.array_equal(last[2], yd)
                 and last[3] == self._discrete_state()):
             return last[4].copy()
-        if self._events_need_all:
+        if self._events_need_all or self.layout.design_unknowns:  # (design parameters: see `evaluate`)
             return self.evaluate(t, y, yd, want_events=True, want_outputs=False).events
         self.residual_evaluations += 1
         ctx = EvalContext(self.layout, t, y, yd, True, False)

@@ -34,7 +34,7 @@ from hitecc.units import check_unit, to_si, to_si_base, to_si_list
 FORMAT_VERSION = 1
 OPTIONAL_SECTIONS = ("solver", "log", "inputs", "monitors", "modes", "controls")
 TOP_KEYS = ("format-version", "name", "description", "parameters", "include", "nodes", "elements", "controls",
-            "inputs", "modes", "monitors", "solver", "log", "gas_model")
+            "inputs", "modes", "monitors", "solver", "log", "gas_model", "design")
 SUB_KEYS = ("format-version", "name", "description", "parameters", "external", "include", "nodes", "elements",
             "controls", "inputs", "modes", "monitors")
 NODE_KEYS = ("domain", "model", "storage", "boundary", "init", "trim", "control", "description")
@@ -178,6 +178,7 @@ class NetworkBuilder:
         self._monitors()
         if not self.prefix:
             self._gas_model()
+            self._design()
             self._solver()
             self._log()
             self._check_ports_used()
@@ -759,6 +760,60 @@ class NetworkBuilder:
             raise doc.error(f"{spec.type_name} {name!r} has no variable {var!r}", tuple(path),
                             allowed=", ".join(sorted(names)), suggestions=did_you_mean(var, names))
         return None if spec.kind == "control" else names[var]
+
+    def _design(self) -> None:
+        """`design: {vary: [elements.turb.design_flow, ...], targets: {elements.comp.rline: 2.0, ...}}`."""
+        if "design" not in self.data:
+            return
+        from hitecc.model.network import DesignSpec, DesignTarget, DesignVar
+
+        path = ("design",)
+        body = check_mapping(self.doc, path, self.data["design"] or {})
+        check_keys(self.doc, path, body, ("vary", "targets", "conditions", "description"),
+                   required=("vary", "targets"))
+        spec = DesignSpec()
+        tables = {"nodes": self.node_specs, "elements": self.element_specs, "controls": self.control_specs}
+        for i, item in enumerate(_as_list(self.doc, body["vary"], path + ("vary",))):
+            where = path + ("vary", i)
+            text = self.q_path(str(item))
+            parts = text.split(".")
+            if len(parts) < 3 or parts[0] not in tables:
+                raise self.err(f"cannot read parameter path {item!r}", where,
+                               allowed="elements.<element>.<parameter>, nodes.<node>.<parameter>, "
+                                       "controls.<control>.<parameter>")
+            name, pname = ".".join(parts[1:-1]), parts[-1]
+            if name not in tables[parts[0]]:
+                raise self.err(f"unknown {parts[0][:-1]} {name!r}", where, suggestions=did_you_mean(name, tables[parts[0]]))
+            comp = tables[parts[0]][name]
+            cls = registry.lookup(comp.kind, comp.type_name)
+            numeric = [p for p, d in cls.params.items() if d.choices is None and not d.vector and not d.file]
+            if pname not in numeric:
+                raise self.err(f"{comp.type_name} {name!r} has no numeric parameter {pname!r} to vary", where,
+                               allowed=", ".join(numeric) or "(none)", suggestions=did_you_mean(pname, numeric))
+            if any(v.path == text for v in spec.vary):
+                raise self.err(f"{text} is varied twice", where)
+            spec.vary.append(DesignVar(text, comp.path, pname, cls.params[pname].unit, self.doc.loc(where)))
+        targets = check_mapping(self.doc, path + ("targets",), body["targets"] or {})
+        for variable, value in targets.items():
+            where = path + ("targets", variable)
+            qualified = self.q_path(str(variable))
+            unit = self.check_variable(qualified, where) or "1"
+            spec.targets.append(DesignTarget(qualified, to_si(value, unit, doc=self.doc, path=where),
+                                             self.doc.loc(where)))
+        conditions = check_mapping(self.doc, path + ("conditions",), body.get("conditions", {}) or {})
+        for name, value in conditions.items():
+            where = path + ("conditions", name)
+            schedule = self.net.schedules.get(self.q(str(name)))
+            if schedule is None:
+                raise self.err(f"unknown input {name!r}", where, key=True,
+                               allowed="an entry of inputs:", suggestions=did_you_mean(str(name), self.net.schedules))
+            spec.conditions[schedule.name] = to_si(value, schedule.unit, doc=self.doc, path=where)
+        if len(spec.vary) != len(spec.targets):
+            raise self.err(f"the design point varies {len(spec.vary)} parameter(s) for {len(spec.targets)} "
+                           "target(s)", path, key=True, allowed="as many targets as varied parameters")
+        if not spec.vary:
+            raise self.err("a design point needs at least one varied parameter and target", path, key=True)
+        self.net.design = spec
 
     def _gas_model(self) -> None:
         """`gas_model: {model: nasa-frozen, fuel: jet-a}` (or perfect / two-gas with cp, gamma options)."""

@@ -115,6 +115,36 @@ class SolverSpec:
 
 
 @dataclass
+class DesignVar:
+    """A parameter the design-point solve treats as an unknown (`design: vary:`)."""
+
+    path: str  # e.g. "elements.turb.design_flow"
+    component: str  # the component's path, "elements.turb"
+    param: str
+    unit: str
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class DesignTarget:
+    """A variable the design-point solve holds at a value (`design: targets:`), SI."""
+
+    variable: str
+    value: float
+    location: Location = field(default_factory=Location)
+
+
+@dataclass
+class DesignSpec:
+    """The design-point solve: the first trim varies `vary` to meet `targets` (as many of each); the
+    parameters keep the solved values afterwards (off-design trims and the transient)."""
+
+    vary: list[DesignVar] = field(default_factory=list)
+    targets: list[DesignTarget] = field(default_factory=list)
+    conditions: dict[str, float] = field(default_factory=dict)  # `inputs:` entry -> value held in the design trim
+
+
+@dataclass
 class Network:
     name: str
     file: str
@@ -130,6 +160,7 @@ class Network:
     # `gas_model:` of the file: the gas-path thermodynamics ({"model": name, **options}); the gas-path
     # library builds the model (hitecc.library.engine.gas), the core only carries the settings
     gas_model: dict = field(default_factory=lambda: {"model": "nasa-frozen", "fuel": "jet-a"})
+    design: DesignSpec | None = None  # `design:` of the file (None: no design-point solve)
 
     def components(self) -> list[ComponentSpec]:
         return self.nodes + self.elements + self.controls

@@ -152,6 +152,10 @@ def format_summary(summary: dict, width: int = 100) -> str:
     lines.append(f"monitors ({len(monitors)}):" if monitors else "monitors: none")
     lines += ["  " + _monitor_line(m) for m in monitors]
     lines += format_sizing(summary.get("sizing") or {})
+    design_point = summary.get("design") or {}
+    if design_point:
+        lines.append("design point (varied parameters, now fixed):")
+        lines += [f"  {path} = {_num(value)}" for path, value in design_point.items()]
     finals = summary.get("final_values") or {}
     units = summary.get("units") or {}
     if finals:

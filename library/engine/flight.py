@@ -104,13 +104,15 @@ class RamInlet(Component):
     Equation (C1 flow direction s, as the duct):
         Pt_b = eta_r(M0) pi_d Pt_a   in forward flow,   Pt_a - Pt_b = (1 - eta_r pi_d) s Pt_up,
     eta_r the MIL-E-5008B recovery (library/engine/recovery.py), pi_d the subsonic diffuser's own recovery
-    (parameter, 1 for Mattingly's ideal inlet). Adiabatic: Tt and far pass unchanged.
+    (parameter); `ram_law: none` sets eta_r = 1 (Mattingly's ideal inlet). Adiabatic: Tt and far pass unchanged.
     Outputs: recovery (eta_r pi_d), ram_drag = m_dot V0 [N] (the momentum of the captured air).
-    Parameters: pi_d, m_nominal [kg/s].
+    Parameters: pi_d, ram_law, m_nominal [kg/s].
     """
 
     ports = {"a": Port("gaspath"), "b": Port("gaspath")}
     params = {"pi_d": Param("1", 1.0, (0.0, 1.0), "subsonic diffuser recovery", strictly_positive=True),
+              "ram_law": Param(choices=("mil-e-5008b", "none"), default="mil-e-5008b",
+                               doc="ram recovery law (none: eta_r = 1, the ideal inlet)"),
               "m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal mass flow", strictly_positive=True)}
     inputs = {"mach": Input("1", 0.0, (0.0, None), "flight Mach number"),
               "V0": Input("m/s", 0.0, doc="flight speed")}
@@ -123,7 +125,8 @@ class RamInlet(Component):
         m = v["m_dot"]
         m_eps = FLOW_EPS * v["m_nominal"]
         s = direction(m, m_eps)
-        eta = ram_recovery(np.maximum(v["mach"], 0.0)) * v["pi_d"]
+        eta_r = np.where(v["ram_law"] == "none", 1.0, ram_recovery(np.maximum(v["mach"], 0.0)))
+        eta = eta_r * v["pi_d"]
         pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
         v.residual("recovery", pa.Pt - pb.Pt - (1.0 - eta) * s * pt_up)
         pass_through(v, m, m_eps)

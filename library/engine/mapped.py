@@ -35,20 +35,27 @@ design_eff, design_speed [rad/s] (mechanical speed at the design point), design_
 there: the corrected-speed reference), map_speed, map_line (the map point the design sits at; 0: the file's)"""
 
 
+DESIGN_KEYS = ("design_flow", "design_PR", "design_eff", "map_speed", "map_line")
+
+
 def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
     """(scaled map, instance indices) per distinct map and design point of the group (cached)."""
-    found = group.cache.get("maps")
-    if found is not None:
-        return found
+    # the design values may be varied by a design-point solve: the scalars follow them
+    p = group.params
+    key_all = tuple(np.concatenate([np.asarray(p[k], dtype=float) for k in DESIGN_KEYS]).tolist())
+    cached = group.cache.get("maps")
+    if cached is not None and cached[0] == key_all:
+        return cached[1]
     by_key: dict[tuple, list[int]] = {}
     scaled: dict[tuple, ScaledMap] = {}
     for i, spec in enumerate(group.specs):
         path = _map_path(group, i, kind)
-        pmap = load_map(path, element=spec.path)
+        pmap = group.cache.setdefault("map_files", {}).get(str(path))
+        if pmap is None:
+            pmap = group.cache["map_files"][str(path)] = load_map(path, element=spec.path)
         if pmap.kind != kind:
             raise group.error(i, f"map {pmap.name} is a {pmap.kind} map; this element needs a {kind} map",
                               param="map")
-        p = group.params
         speed_map = float(p["map_speed"][i]) or None
         line_map = float(p["map_line"][i]) or None
         try:
@@ -61,7 +68,7 @@ def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
         by_key.setdefault(key, []).append(i)
         scaled[key] = ScaledMap(pmap, scalars)
     found = [(scaled[k], np.array(idx)) for k, idx in by_key.items()]
-    group.cache["maps"] = found
+    group.cache["maps"] = (key_all, found)
     return found
 
 

@@ -22,6 +22,18 @@ def choke_blend(r: np.ndarray, band: float = CHOKE_BAND) -> np.ndarray:
     return np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, mid))
 
 
+def ideal_exit(gas, Pt, Tt, far, m, p0) -> dict:
+    """Exit state of the ideally expanded nozzle (p9 = p0): V9 from the isentrope to p0, A9 = m/(rho9 V9)."""
+    flow = Isentrope(gas, Tt, Pt, far)
+    flowing = p0 < Pt
+    state = flow.at_pressure(np.minimum(p0, Pt))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        area = np.where(flowing, m / np.exp(state.ln_flux), np.nan)
+    return {"V_exit": np.where(flowing, state.V, 0.0), "p_exit": np.minimum(p0, Pt), "mach_exit": state.mach,
+            "exit_area_ideal": area, "thrust_gross": m * np.where(flowing, state.V, 0.0),
+            "mach_throat": np.minimum(state.mach, 1.0), "npr": Pt / p0}
+
+
 def nozzle_flows(gas, Pt, Tt, far, A8, A9, p0) -> tuple[np.ndarray, np.ndarray]:
     """(m_unchoked, m_choked): A9 (rho V) of the subsonic isentropic exit at p0 (the sonic flux once
     p0 falls below the sonic pressure: non-decreasing in Pt/p0), and A8 (rho V)*."""
@@ -46,29 +58,38 @@ class CDNozzle(Component):
     (g(r) = r unchoked, 1 choked; a quadratic within 1e-3 of r = 1; exact elsewhere). Variable cp throughout.
     Outputs from the regime model (nozzle_flow.nozzle_operation: unchoked, normal shock in the divergent part,
     over-expanded, under-expanded): regime (0-3), thrust_gross Fg = m V9 + (p9 - p0) A9 [N], V_exit [m/s],
-    p_exit [Pa], mach_exit, mach_throat, npr (Pt/p0), shock_area_ratio (As/A8, NaN without a shock).
+    p_exit [Pa], mach_exit, mach_throat, npr (Pt/p0), shock_area_ratio (As/A8, NaN without a shock); regime -1
+    for an ideally expanded nozzle.
     Regime margins (outputs, > 0 past the boundary as NPR rises): choke_margin, shock_exit_margin, design_margin,
     ln(NPR / boundary NPR). They are outputs, not events: a crossing needs no mode switch (the flow law is C1).
-    Energy and composition pass to the ambient (adiabatic). Parameters: m_nominal [kg/s].
+    Energy and composition pass to the ambient (adiabatic). Parameters: m_nominal [kg/s], expansion:
+    `actual` (the geometry above) or `ideal` (the divergent part always expands the jet to p9 = p0, the
+    textbook cycle assumption: the throat law is that of a convergent nozzle, m_un = A8 (rho V)(p0), the
+    exit_area input is ignored, Fg = m V9 with V9 from the isentrope to p0, and the output exit_area_ideal is
+    the exit area that would take).
     """
 
     ports = {"a": Port("gaspath"), "b": Port("gaspath")}
-    params = {"m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal mass flow", strictly_positive=True)}
+    params = {"m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal mass flow", strictly_positive=True),
+              "expansion": Param(choices=("actual", "ideal"), default="actual",
+                                 doc="exit geometry, or ideal expansion to the ambient pressure")}
     inputs = {"throat_area": Input("m^2", bounds=(0.0, None), doc="throat area A8"),
-              "exit_area": Input("m^2", bounds=(0.0, None), doc="exit area A9 (>= A8)")}
+              "exit_area": Input("m^2", 0.0, (0.0, None), "exit area A9 (>= A8; expansion: actual)")}
     actuated = "throat_area"
     unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init="m_nominal")}
     equations = {"flow": Equation("kg/s", "m_nominal")}
     outputs = {"regime": Output("1", 1.0), "thrust_gross": Output("N", 1e4), "V_exit": Output("m/s", 500.0),
                "p_exit": Output("Pa", 1e5), "mach_exit": Output("1", 1.0), "mach_throat": Output("1", 1.0),
                "npr": Output("1", 1.0), "shock_area_ratio": Output("1", 1.0), "choke_margin": Output("1", 1.0),
-               "shock_exit_margin": Output("1", 1.0), "design_margin": Output("1", 1.0)}
+               "shock_exit_margin": Output("1", 1.0), "design_margin": Output("1", 1.0),
+               "exit_area_ideal": Output("m^2", 0.1)}
     sizing = {"peak_thrust": ("max", "thrust_gross")}
 
     def evaluate(self, v) -> None:
         pa, pb = v.port("a"), v.port("b")
         A8 = v["throat_area"]
-        A9 = np.maximum(v["exit_area"], A8)
+        ideal = v["expansion"] == "ideal"
+        A9 = np.where(ideal, A8, np.maximum(v["exit_area"], A8))
         Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.clip(pa.far, 0.0, None), pb.Pt
         m_un, m_ch = np.empty(v.n), np.empty(v.n)
         for gas, sel in port_gas(v, "a"):
@@ -81,15 +102,24 @@ class CDNozzle(Component):
             return
         fields = ("regime", "thrust_gross", "V_exit", "p_exit", "mach_exit", "mach_throat", "npr",
                   "shock_area_ratio")
-        out = {k: np.empty(v.n) for k in fields}
+        fields += ("exit_area_ideal",)
+        out = {k: np.full(v.n, np.nan) for k in fields}
         margins = {"choke": "choke_margin", "shock_at_exit": "shock_exit_margin", "design": "design_margin"}
-        events = {k: np.empty(v.n) for k in margins}
+        events = {k: np.full(v.n, np.nan) for k in margins}
         for gas, sel in port_gas(v, "a"):
+            if ideal.any():
+                ex = ideal_exit(gas, Pt[sel], Tt[sel], far[sel], m[sel], p0[sel])
+                for k, values in ex.items():
+                    out[k][sel] = np.where(ideal[sel], values, out[k][sel])
+                out["regime"][sel] = np.where(ideal[sel], -1.0, out["regime"][sel])
+            if ideal[sel].all():
+                continue
             op = nozzle_operation(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], np.minimum(p0[sel], Pt[sel]))
-            for k in fields:
-                out[k][sel] = getattr(op, k)
+            actual = ~ideal[sel]
+            for k in fields[:-1]:
+                out[k][sel] = np.where(actual, getattr(op, k), out[k][sel])
             for k, values in op.events().items():
-                events[k][sel] = values
+                events[k][sel] = np.where(actual, values, events[k][sel])
         for k in fields:
             v.output(k, out[k])
         for k, values in events.items():
