@@ -17,6 +17,8 @@ import pkgutil
 import sys
 import traceback
 
+import numpy as np
+
 import hitecc.cli
 from hitecc.cli.exit_codes import EXIT_INTERNAL
 
@@ -42,7 +44,11 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return args.handler(args)
+        # Newton and line-search iterates may leave a model's domain (a negative pressure ratio, say): the
+        # solvers reject them, so numpy's warnings about them are noise to a user (kept with HITECC_DEBUG)
+        quiet = "ignore" if not os.environ.get("HITECC_DEBUG") else "warn"
+        with np.errstate(invalid=quiet, divide=quiet, over=quiet):
+            return args.handler(args)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

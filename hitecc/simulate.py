@@ -170,11 +170,20 @@ class Simulation:
     def trim(self, t: float = 0.0):
         """Steady state from the initial guess; returns (y, yd). With a `design:` section the first trim is
         the design point; its parameters are frozen at the solved values afterwards (off-design)."""
-        y, yd = trim_system(self.system, t, self.system.initial_y, self.newton_options(), self.newton_stats)
-        if self.layout.design_active:
-            design.freeze(self.layout, y)
+        layout, options = self.layout, self.newton_options()
+        y = self.system.initial_y
+        if layout.design_active:
+            # first off-design at the design conditions with the file's values, then the design point from there
+            layout.design_active = False
+            try:
+                y, _ = trim_system(self.system, t, y, options, self.newton_stats)
+            finally:
+                layout.design_active = True
+        y, yd = trim_system(self.system, t, y, options, self.newton_stats)
+        if layout.design_active:
+            design.freeze(layout, y)
             if self.network.design.conditions:  # off-design at the run's own inputs, from the design point
-                y, yd = trim_system(self.system, t, y, self.newton_options(), self.newton_stats)
+                y, yd = trim_system(self.system, t, y, options, self.newton_stats)
         return y, yd
 
     # -- transient ------------------------------------------------------------

@@ -6,8 +6,10 @@ description: >-
   NPSS axi5 map), turbine inlet 1600 K (hpt1269 map, efficiency 0.89), burner loss 4 %, airflow about 10 kg/s.
   Main fuel control (Table 1): closed loop on shaft speed with a PLA schedule, limited by turbine inlet
   temperature (1700 K) and by acceleration / deceleration fuel-air ratio limits, through smoothed min/max
-  selectors. Nozzle throat area: open-loop schedule on PLA. Transient: PLA ramps from part power to military
-  while the flight Mach number ramps from 2.5 to 3. The afterburner is not part of this network yet.
+  selectors. Two afterburner stages, each with its own metering valve, fuelled open loop on PLA and Pt5, light
+  off and blow out by their own conditions. Nozzle throat: open-loop schedule on PLA at part power, closed
+  loop on Tt5 from military to maximum. Transient: PLA from part power to military, to maximum (stage 1,
+  then stage 2 light) and back to military (both go out) while the flight Mach number ramps 2.5 -> 3.5.
 gas_model: {model: nasa-frozen, fuel: jet-a}
 
 nodes:
@@ -16,11 +18,15 @@ nodes:
   st2: {domain: gaspath, init: {Pt: 162.8 kPa, Tt: 487.5 K}}
   st3: {domain: gaspath, init: {Pt: 814 kPa, Tt: 822 K}}
   st4: {domain: gaspath, section: hot, storage: {volume: 0.08 m^3}, init: {Pt: 781 kPa, Tt: 1600 K, far: 0.022}}
-  st5: {domain: gaspath, section: hot, storage: {volume: 0.15 m^3}, init: {Pt: 310 kPa, Tt: 1330 K, far: 0.022}}
+  st5: {domain: gaspath, section: hot, init: {Pt: 310 kPa, Tt: 1330 K, far: 0.022}}
+  st6: {domain: gaspath, section: hot, init: {Pt: 300 kPa, Tt: 1330 K, far: 0.022}}
+  st7: {domain: gaspath, section: hot, storage: {volume: 0.25 m^3}, init: {Pt: 300 kPa, Tt: 1330 K, far: 0.022}}
   ambient: {domain: gaspath, boundary: {Pt: {from: nodes.fs.p_amb}, Tt: 216.65 K}, init: {Pt: 10.9 kPa}}
-  spool: {domain: rotational, storage: {inertia: 1.2 kg*m^2}, init: {omega: 12000 rpm}}
+  spool: {domain: rotational, storage: {inertia: 1.2 kg*m^2, torque_nominal: 2000 N*m}, init: {omega: 12000 rpm}}
   tank: {domain: liquid, fluid: n-dodecane, boundary: {p: 50 bar, T: 300 K}}
   manifold: {domain: liquid, fluid: n-dodecane, init: {p: 8 bar, T: 300 K}}
+  ab1_manifold: {domain: liquid, fluid: n-dodecane, init: {p: 3 bar, T: 300 K}}
+  ab2_manifold: {domain: liquid, fluid: n-dodecane, init: {p: 3 bar, T: 300 K}}
 
 elements:
   inlet: {type: ram-inlet, ports: {a: fs, b: st2}, mach: {from: nodes.fs.flight_mach}, V0: {from: nodes.fs.V0},
@@ -32,12 +38,21 @@ elements:
   turb: {type: turbine, ports: {a: st4, b: st5, shaft: spool}, map: hpt1269, design_flow: 3.15 kg/s,
          design_PR: 2.52, design_eff: 0.89, design_speed: 12000 rpm, design_Tt: 1600 K,
          init: {m_dot: 10.2 kg/s, pr_map: 6}}
-  nozzle: {type: cd-nozzle, ports: {a: st5, b: ambient}, exit_area: 0.077 m^2, m_nominal: 10 kg/s}
+  # afterburner: two fuel stages in series, each with its own metering valve; loss 5 % lit / 2 % unlit
+  ab1: {type: afterburner-stage, ports: {a: st5, b: st6, fuel: ab1_manifold}, dPqP_lit: 0.05, dPqP_unlit: 0.02,
+        eta_max: 0.95, eta_ref: 0.9, Pt_ref: 250 kPa, Tt_ref: 1250 K, m_ref: 10 kg/s, w_nominal: 0.2 kg/s,
+        w_min: 5 g/s, far_lean: 0.006, far_blowout: 0.003}
+  ab2: {type: afterburner-stage, ports: {a: st6, b: st7, fuel: ab2_manifold}, eta_max: 0.95, eta_ref: 0.9,
+        Pt_ref: 250 kPa, Tt_ref: 1250 K, m_ref: 10 kg/s, w_nominal: 0.2 kg/s, w_min: 5 g/s, far_lean: 0.006,
+        far_blowout: 0.003}
+  nozzle: {type: cd-nozzle, ports: {a: st7, b: ambient}, exit_area: 0.09 m^2, m_nominal: 10 kg/s}
   metering: {type: fuel-metering, ports: {in: tank, out: manifold}, w_nominal: 0.22 kg/s}
+  ab1_metering: {type: fuel-metering, ports: {in: tank, out: ab1_manifold}, w_nominal: 0.2 kg/s, init: {m_dot: 0}}
+  ab2_metering: {type: fuel-metering, ports: {in: tank, out: ab2_manifold}, w_nominal: 0.2 kg/s, init: {m_dot: 0}}
 
 controls:
   # shaft-speed demand from the power lever (PLA 0-100 %): 85 % to 100 % of the design speed
-  speed_demand: {type: table-1d, u: inputs.pla, x: [0, 50, 100], values: [1068, 1162, 1257], interpolation: linear,
+  speed_demand: {type: table-1d, u: inputs.pla, x: [0, 50, 100, 130], values: [1068, 1162, 1257, 1257], interpolation: linear,
                  init: {y: 1162}}
   speed_loop: {type: pi, measure: {from: nodes.spool.omega}, setpoint: {from: controls.speed_demand.y},
                kp: 4e-4, ki: 2e-3, out_min: 0.02, out_max: 0.5, tt: 0.2 s, track: {from: controls.fuel_command.y},
@@ -45,9 +60,9 @@ controls:
   # turbine inlet temperature limit (1700 K)
   tt4_loop: {type: pi, measure: {from: nodes.st4.Tt}, setpoint: 1700 K, kp: 2e-4, ki: 2e-3, out_min: 0.02,
              out_max: 0.5, tt: 0.2 s, track: {from: controls.fuel_command.y}, init: {u: 0.3, I: 0.3}}
-  # acceleration and deceleration fuel-air ratio limits (surge / blow-out protection): 0.032 and 0.008 of the airflow
+  # acceleration and deceleration fuel-air ratio limits (surge / blow-out protection): 0.032 and 0.004 of the airflow
   accel_limit: {type: gain, u: {from: elements.comp.m_dot}, gain: 0.032, init: {y: 0.32}}
-  decel_limit: {type: gain, u: {from: elements.comp.m_dot}, gain: 0.008, init: {y: 0.08}}
+  decel_limit: {type: gain, u: {from: elements.comp.m_dot}, gain: 0.004, init: {y: 0.04}}
   loops_min: {type: min-select, a: {from: controls.speed_loop.u}, b: {from: controls.tt4_loop.u}, width: 0.002,
               init: {y: 0.2}}
   accel_min: {type: min-select, a: {from: controls.loops_min.y}, b: {from: controls.accel_limit.y}, width: 0.002,
@@ -55,11 +70,26 @@ controls:
   fuel_command: {type: max-select, a: {from: controls.accel_min.y}, b: {from: controls.decel_limit.y}, width: 0.002,
                  actuates: elements.metering.flow, init: {y: 0.2}}
   # nozzle throat area: open-loop schedule on PLA (Table 1, part power)
-  throat_schedule: {type: table-1d, u: inputs.pla, x: [0, 100], values: [0.975, 1.0], interpolation: linear,
+  throat_schedule: {type: table-1d, u: inputs.pla, x: [0, 100, 130], values: [0.975, 1.0, 1.0], interpolation: linear,
                     init: {y: 0.99}}
   # throat area at PLA 100 (sized by the design point: the area that gives 1600 K at the design speed)
-  throat_area: {type: gain, u: {from: controls.throat_schedule.y}, gain: 0.0308, init: {y: 0.0304},
-                actuates: elements.nozzle.throat_area}
+  throat_area: {type: gain, u: {from: controls.throat_schedule.y}, gain: 0.0308, init: {y: 0.0304}}
+  # from military to maximum power the throat follows Tt5 (Table 1): a PI opens the throat when the
+  # afterburner's back pressure would heat the turbine exit above its military value; the larger of the
+  # two areas is applied (the loop winds below the schedule at part power)
+  tt5_loop: {type: pi, measure: {from: nodes.st5.Tt}, setpoint: 1360 K, kp: -2e-5, ki: -4e-4, out_min: 0.02,
+             out_max: 0.08, tt: 0.2 s, track: {from: controls.throat_command.y}, init: {u: 0.03, I: 0.03}}
+  throat_command: {type: max-select, a: {from: controls.throat_area.y}, b: {from: controls.tt5_loop.u},
+                   width: 1e-4, init: {y: 0.0304}, actuates: elements.nozzle.throat_area}
+  # afterburner fuel: open loop on PLA (stage 1 from PLA 100 to 115, stage 2 from 115 to 130) and Pt5
+  pt5_ratio: {type: gain, u: {from: nodes.st5.Pt}, gain: 4e-6, init: {y: 1.0}}
+  ab1_schedule: {type: table-1d, u: inputs.pla, x: [0, 100, 115, 130], values: [0, 0, 0.12, 0.12],
+                 interpolation: linear}
+  ab2_schedule: {type: table-1d, u: inputs.pla, x: [0, 115, 130], values: [0, 0, 0.12], interpolation: linear}
+  ab1_fuel: {type: product, u1: {from: controls.ab1_schedule.y}, u2: {from: controls.pt5_ratio.y},
+             actuates: elements.ab1_metering.flow}
+  ab2_fuel: {type: product, u1: {from: controls.ab2_schedule.y}, u2: {from: controls.pt5_ratio.y},
+             actuates: elements.ab2_metering.flow}
 
 design:
   # the design point (Mach 2.5 at PLA 100): the turbine map's scalars, the nozzle throat area and the
@@ -72,11 +102,12 @@ design:
             nodes.st4.Tt: 1600 K}
 
 inputs:
-  pla: {table: {time: [0, 1, 6, 20], value: [50, 50, 100, 100]}}
-  mach: {table: {time: [0, 6, 16, 20], value: [2.5, 2.5, 3.0, 3.0]}}
+  # part power -> military -> maximum (two afterburner stages light) -> military (they go out)
+  pla: {table: {time: [0, 1, 6, 8, 14, 19, 22, 25], value: [50, 50, 100, 100, 130, 130, 100, 100]}}
+  mach: {table: {time: [0, 6, 20, 25], value: [2.5, 2.5, 3.5, 3.5]}}
 
 monitors:
   turbine_inlet_T: {variable: nodes.st4.Tt, max: 1700 K}
   surge: {variable: elements.comp.surge_margin, min: 0.05}
 
-solver: {t_end: 20 s, rtol: 1e-4, output_interval: 0.1 s, dt_max: 0.5 s}
+solver: {t_end: 25 s, rtol: 1e-4, output_interval: 0.1 s, dt_max: 0.5 s}

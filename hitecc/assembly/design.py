@@ -13,8 +13,9 @@ any other parameter (an element must not cache values derived from a parameter t
 without checking the parameter, as library/engine/mapped.py does for map scalars).
 
 The first trim of a run solves the design point, with the inputs named in `conditions` held at their
-design values (e.g. the power lever at maximum); then the values are frozen (`freeze`) and the run trims
-off-design at its own inputs from that state. Jacobian: a varied parameter's column touches every row its
+design values (e.g. the power lever at maximum). It starts from an off-design trim at those conditions
+with the file's parameter values (Newton from a converged neighbour rather than from the guesses); then
+the values are frozen (`freeze`) and the run trims off-design at its own inputs from the design state. Jacobian: a varied parameter's column touches every row its
 instance writes (its equations, its ports' node balances, its promoted outputs) and its own row.
 """
 
@@ -77,7 +78,7 @@ def hold_conditions(layout, schedule_values: np.ndarray) -> np.ndarray:
     """During the design trim, the inputs named in `conditions` take their design values (a copy: the
     evaluation's schedule values may be shared)."""
     ids, values = layout.design_conditions
-    if not layout.design_active or not len(ids):
+    if not layout.design_conditions_held or not len(ids):
         return schedule_values
     held = schedule_values.copy()
     held[ids] = values
@@ -120,6 +121,7 @@ def freeze(layout, y: np.ndarray) -> None:
         d.held = float(y[d.unknown])
         layout.groups[d.gid].params[d.param][d.instance] = d.held
     layout.design_active = False
+    layout.design_conditions_held = False
 
 
 def pattern_entries(layout) -> tuple[np.ndarray, np.ndarray]:

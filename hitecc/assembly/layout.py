@@ -112,7 +112,8 @@ class Layout:
         self.n_component_events = self.n_events
         self._add_mode_events()
         self.design_unknowns = add_design(self)  # the design-point solve's parameters (hitecc.assembly.design)
-        self.design_active = bool(self.design_unknowns)
+        self.design_active = bool(self.design_unknowns)  # targets in force (the design trim)
+        self.design_conditions_held = self.design_active  # the design's input values in force
         self.scale = np.concatenate(self.scale_list) if self.scale_list else np.zeros(0)
         self.residual_scale = (np.concatenate(self.residual_scale_list)
                                if self.residual_scale_list else np.zeros(0))

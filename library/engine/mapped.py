@@ -63,7 +63,9 @@ def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
                                      PR=float(p["design_PR"][i]), speed_map=speed_map, line_map=line_map,
                                      element=spec.path)
         except InputError as exc:
-            raise group.error(i, exc.message.split(": ", 1)[-1], param="design_flow") from None
+            where = "map_speed" if "map point" in exc.message and spec.param_locations.get("map_speed") else \
+                "map_line" if "map point" in exc.message and spec.param_locations.get("map_line") else "design_flow"
+            raise group.error(i, exc.message.split(": ", 1)[-1], param=where) from None
         key = (str(path), scalars)
         by_key.setdefault(key, []).append(i)
         scaled[key] = ScaledMap(pmap, scalars)

@@ -30,6 +30,8 @@ class FuelMetering(Component):
     def evaluate(self, v) -> None:
         m = v["m_dot"]
         v.residual("metering", m - v["flow"])
-        H = upwind(m, v.port("in").h, v.port("out").h, 1e-9 * v["w_nominal"])
+        # a conductance at zero flow (a stage manifold with its valve shut keeps a defined enthalpy); its
+        # error at flow m is (m_eps^2/4m) dh, 5e-10 dh at the nominal flow
+        H = upwind(m, v.port("in").h, v.port("out").h, 1e-4 * v["w_nominal"])
         v.flow("in", m_dot=m, H_dot=H)
         v.flow("out", m_dot=-m, H_dot=-H)

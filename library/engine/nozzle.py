@@ -15,11 +15,21 @@ from hitecc.model.registry import register
 CHOKE_BAND = 1e-3  # half-width of the C1 blend at choking, in m_unchoked/m_choked
 
 
-def choke_blend(r: np.ndarray, band: float = CHOKE_BAND) -> np.ndarray:
+def choke_blend(r: np.ndarray, band) -> np.ndarray:
     """g(r) = r below 1 - band, 1 above 1 + band, and r - (r - 1 + band)^2/(4 band) between: C1, and
-    exact outside the band (so a choked or an unchoked nozzle away from choking is not approximated)."""
-    mid = r - (r - 1.0 + band) ** 2 / (4.0 * band)
-    return np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, mid))
+    exact outside the band (so a choked or an unchoked nozzle away from choking is not approximated).
+    band = 0 gives min(r, 1): a convergent nozzle, whose flow is already C1 through choking."""
+    band = np.asarray(band, dtype=float)
+    safe = np.where(band > 0.0, band, 1.0)
+    mid = r - (r - 1.0 + band) ** 2 / (4.0 * safe)
+    blended = np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, mid))
+    return np.where(band > 0.0, blended, np.minimum(r, 1.0))
+
+
+def choke_band(A8, A9) -> np.ndarray:
+    """Half-width of the blend: CHOKE_BAND, narrowed to half the area excess (A9/A8 - 1)/2 so that the
+    unchoked flow ratio, which saturates at A9/A8 >= 1 + 2 band, always reaches the choked branch."""
+    return np.clip(0.5 * (A9 / A8 - 1.0), 0.0, CHOKE_BAND)
 
 
 def ideal_exit(gas, Pt, Tt, far, m, p0) -> dict:
@@ -55,7 +65,8 @@ class CDNozzle(Component):
         m_dot = m_ch g(m_un / m_ch)
     with m_ch = A8 (rho V)*(Pt, Tt, far) the choked flow, m_un = A9 (rho V)(p9 = p0) the flow of the
     subsonic isentropic nozzle whose exit is at the ambient pressure, and g the C1 choking blend
-    (g(r) = r unchoked, 1 choked; a quadratic within 1e-3 of r = 1; exact elsewhere). Variable cp throughout.
+    (g(r) = r unchoked, 1 choked; a quadratic within 1e-3 of r = 1, or within (A9/A8 - 1)/2 when that is
+    smaller; exact elsewhere; a convergent nozzle, A9 = A8, needs no blend). Variable cp throughout.
     Outputs from the regime model (nozzle_flow.nozzle_operation: unchoked, normal shock in the divergent part,
     over-expanded, under-expanded): regime (0-3), thrust_gross Fg = m V9 + (p9 - p0) A9 [N], V_exit [m/s],
     p_exit [Pa], mach_exit, mach_throat, npr (Pt/p0), shock_area_ratio (As/A8, NaN without a shock); regime -1
@@ -95,7 +106,7 @@ class CDNozzle(Component):
         for gas, sel in port_gas(v, "a"):
             m_un[sel], m_ch[sel] = nozzle_flows(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], p0[sel])
         m = v["m_dot"]
-        v.residual("flow", m - m_ch * choke_blend(m_un / m_ch))
+        v.residual("flow", m - m_ch * choke_blend(m_un / m_ch, choke_band(A8, A9)))
         pass_through(v, m, FLOW_EPS * v["m_nominal"])
         want = v.ctx.want_outputs or v.group.promoted_outputs
         if not want:

@@ -54,7 +54,7 @@ def shaft_torque(v, power: np.ndarray) -> np.ndarray:
 
 def isentropic_h(v, port: str, T1, p1, p2, far) -> np.ndarray:
     """h at the end of the isentropic change from (T1, p1) to p2 in the gas of `port`'s node."""
-    return by_section(v, port, lambda gas, T, pa, pb, f: gas.h(gas.isentropic_T(T, pa, pb, f), f), v.n,
+    return by_section(v, port, lambda gas, T, pa, pb, f: gas.h(gas.isentropic_T(T, pa, pb, f), f, pb), v.n,
                       T1, p1, p2, far)
 
 

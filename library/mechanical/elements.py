@@ -88,11 +88,14 @@ class ShaftJunction(_ShaftNode):
 
 @register("rotational-inertia")
 class ShaftInertia(_ShaftNode):
-    """Rotor inertia. Unknown: omega (differential). Equation: J domega/dt + sum(torque out) = 0."""
+    """Rotor inertia. Unknown: omega (differential). Equation: J domega/dt + sum(torque out) = 0.
+    Parameters: inertia J [kg*m^2], torque_nominal [N*m] (the balance's scale)."""
 
-    params = {"inertia": Param("kg*m^2", bounds=(0.0, None), strictly_positive=True, doc="polar inertia")}
+    params = {"inertia": Param("kg*m^2", bounds=(0.0, None), strictly_positive=True, doc="polar inertia"),
+              "torque_nominal": Param("N*m", 10.0, (0.0, None), "nominal torque (scale of the balance; an engine "
+                                      "spool carries thousands of N*m)", strictly_positive=True)}
     unknowns = {"omega": Unknown("rad/s", 100.0, differential=True)}
-    equations = {"torque": Equation("N*m", 10.0)}
+    equations = {"torque": Equation("N*m", "torque_nominal")}
 
     def evaluate(self, v) -> None:
         v.residual("torque", v["inertia"] * v.der("omega") + v.inflow("torque"))

@@ -1,0 +1,124 @@
+"""Afterburner fuel stage: its own fuel port, light-off and blow-out events, efficiency vs loading."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hitecc.library.engine.burner import fuel_enthalpy
+from hitecc.library.engine.gas import network_gas
+from hitecc.library.engine.transport import FLOW_EPS, carry, direction
+from hitecc.model.component import Component
+from hitecc.model.declarations import Equation, Event, Output, Param, Port, Unknown
+from hitecc.model.registry import register
+
+UNLIT, LIT = 0, 1
+LOADING_T = 300.0  # K, Lefebvre's b for near-stoichiometric burning
+
+
+def stoichiometric_far(v) -> float:
+    model = network_gas(v.ctx.layout)
+    return float(getattr(model, "far_stoich", 0.0676))  # perfect models: a Jet-A value (C12H23 in air)
+
+
+def local_far(v, m, w) -> np.ndarray:
+    """The stage fuel per kg of the oxygen-bearing air still unburnt in the incoming gas:
+    w / (m (1 - x_a) (1 - far_a/far_st)), the vitiated-air fuel-air ratio that decides flammability."""
+    pa = v.port("a")
+    far_st = stoichiometric_far(v)
+    fresh = np.maximum(m * (1.0 - pa.x) * (1.0 - np.clip(pa.far, 0.0, None) / far_st), 1e-9 * v["m_nominal"])
+    return w / fresh
+
+
+@register("afterburner-stage")
+class AfterburnerStage(Component):
+    """One afterburner fuel stage (a spray ring with its own valve upstream in the fuel network).
+
+    Ports: a (inlet gas), b (outlet gas): gas path; fuel (liquid: the stage manifold). Unknowns: m_dot
+    [kg/s] (gas entering at a), w_fuel [kg/s] (the stage fuel). Modes: unlit, lit.
+    Equations:
+      loss       Pt_a - Pt_b = dPqP s Pt_up, dPqP = dPqP_lit when lit, dPqP_unlit when not (as the duct)
+      injection  p_fuel = Pt_a
+    Energy: H_b = m_dot h_up + w_fuel (h_fuel - (1 - eta) LHV), as the burner, with eta = 0 while unlit (the
+    fuel passes unburnt, carrying only its sensible enthalpy) and, lit, the efficiency against the loading
+    parameter (Lefebvre and Ballal, Gas Turbine Combustion, 3rd ed., sec. 5.4: theta = Pt^1.75 exp(Tt/b)/m
+    with the volume fixed, b = 300 K):
+        theta_rel = (Pt_a/Pt_ref)^1.75 exp((Tt_a - Tt_ref)/b) m_ref/m_dot,
+        eta = eta_max (1 - exp(-k theta_rel)),  k = -ln(1 - eta_ref/eta_max)   (eta = eta_ref at theta_rel = 1).
+    Light-off (unlit -> lit) when every condition holds: w_fuel > w_min, Pt_a > Pt_min, Tt_a > Tt_min and the
+    local fuel-air ratio far_local = w_fuel/(fresh air) within [far_lean, far_rich]; the event function is the
+    smallest of the scaled margins. Blow-out (lit -> unlit) when far_local < far_blowout or Pt_a < Pt_blowout
+    (the hysteresis far_blowout < far_lean keeps a lit stage lit at the light-off point).
+    Parameters: dPqP_lit, dPqP_unlit, eta_max, eta_ref, Pt_ref [Pa], Tt_ref [K], m_ref [kg/s], w_min [kg/s],
+    Pt_min [Pa], Tt_min [K], far_lean, far_rich, far_blowout, Pt_blowout [Pa], lhv [J/kg] (perfect/two-gas
+    models), m_nominal [kg/s], w_nominal [kg/s].
+    Outputs: lit (1/0), eta, far_local, heat_release [W], light_off_margin, blowout_margin.
+    """
+
+    ports = {"a": Port("gaspath"), "b": Port("gaspath"), "fuel": Port("liquid")}
+    params = {
+        "dPqP_lit": Param("1", 0.0, (0.0, 0.9), "pressure loss while lit"),
+        "dPqP_unlit": Param("1", 0.0, (0.0, 0.9), "pressure loss while unlit"),
+        "eta_max": Param("1", 0.98, (0.0, 1.0), "combustion efficiency at high loading parameter",
+                         strictly_positive=True),
+        "eta_ref": Param("1", 0.9, (0.0, 1.0), "efficiency at the reference loading", strictly_positive=True),
+        "Pt_ref": Param("Pa", 3e5, (0.0, None), "reference inlet total pressure", strictly_positive=True),
+        "Tt_ref": Param("K", 1300.0, (0.0, None), "reference inlet total temperature", strictly_positive=True),
+        "m_ref": Param("kg/s", 10.0, (0.0, None), "reference gas flow", strictly_positive=True),
+        "w_min": Param("kg/s", 1e-3, (0.0, None), "least fuel flow that lights"),
+        "Pt_min": Param("Pa", 3e4, (0.0, None), "least inlet total pressure that lights"),
+        "Tt_min": Param("K", 700.0, (0.0, None), "least inlet total temperature that lights"),
+        "far_lean": Param("1", 0.01, (0.0, None), "lean flammability limit of the local fuel-air ratio"),
+        "far_rich": Param("1", 0.2, (0.0, None), "rich flammability limit"),
+        "far_blowout": Param("1", 0.005, (0.0, None), "lean blow-out local fuel-air ratio"),
+        "Pt_blowout": Param("Pa", 2e4, (0.0, None), "blow-out inlet total pressure"),
+        "lhv": Param("J/kg", 42.8e6, (0.0, None), "lower heating value (perfect and two-gas models only)",
+                     strictly_positive=True),
+        "m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal gas flow", strictly_positive=True),
+        "w_nominal": Param("kg/s", 0.1, (0.0, None), "nominal stage fuel flow", strictly_positive=True),
+    }
+    unknowns = {"m_dot": Unknown("kg/s", "m_nominal", init="m_nominal"), "w_fuel": Unknown("kg/s", "w_nominal")}
+    equations = {"loss": Equation("Pa", 1e5), "injection": Equation("Pa", 1e5)}
+    modes = ("unlit", "lit")
+    events = {"light_off": Event("the stage lights"), "blow_out": Event("the stage flame blows out")}
+    outputs = {"lit": Output("1", 1.0), "eta": Output("1", 1.0), "far_local": Output("1", 0.02),
+               "heat_release": Output("W", 1e7), "light_off_margin": Output("1", 0.1),
+               "blowout_margin": Output("1", 0.1)}
+    sizing = {"peak_fuel_flow": ("max", "w_fuel"), "peak_heat_release": ("max", "heat_release")}
+
+    def evaluate(self, v) -> None:
+        pa, pb, fp = v.port("a"), v.port("b"), v.port("fuel")
+        m, w = v["m_dot"], v["w_fuel"]
+        lit = v.mode == LIT
+        m_eps = FLOW_EPS * v["m_nominal"]
+        s = direction(m, m_eps)
+        pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
+        dpqp = np.where(lit, v["dPqP_lit"], v["dPqP_unlit"])
+        v.residual("loss", pa.Pt - pb.Pt - dpqp * s * pt_up)
+        v.residual("injection", fp.p - pa.Pt)
+        theta = ((pa.Pt / v["Pt_ref"]) ** 1.75 * np.exp((pa.Tt - v["Tt_ref"]) / LOADING_T)
+                 * v["m_ref"] / np.maximum(np.abs(m), m_eps))
+        k = -np.log(1.0 - v["eta_ref"] / v["eta_max"])
+        eta = np.where(lit, v["eta_max"] * (1.0 - np.exp(-k * theta)), 0.0)
+        h_fuel, lhv = fuel_enthalpy(v)
+        H_gas, fuel_gas = carry(v, m, m_eps)
+        H_out = H_gas + w * (h_fuel - (1.0 - eta) * lhv)
+        v.flow("a", m_dot=m, H_dot=H_gas, m_fuel=fuel_gas)
+        v.flow("b", m_dot=-(m + w), H_dot=-H_out, m_fuel=-(fuel_gas + w))
+        v.flow("fuel", m_dot=w, H_dot=w * fp.h)
+        far_local = local_far(v, m, w)
+        light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
+                                          pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,
+                                          1.0 - far_local / v["far_rich"]])
+        blow_margin = np.maximum(v["far_blowout"] / np.maximum(far_local, 1e-12) - 1.0,
+                                 v["Pt_blowout"] / pa.Pt - 1.0)
+        v.event("light_off", np.where(lit, -1.0, light_margin))
+        v.event("blow_out", np.where(lit, blow_margin, -1.0))
+        v.output("lit", lit.astype(float))
+        v.output("eta", eta)
+        v.output("far_local", far_local)
+        v.output("heat_release", eta * w * lhv)
+        v.output("light_off_margin", light_margin)
+        v.output("blowout_margin", blow_margin)
+
+    def event_action(self, name: str, index: int, state) -> None:
+        state.mode[index] = LIT if name == "light_off" else UNLIT
