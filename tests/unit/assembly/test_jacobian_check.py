@@ -176,6 +176,7 @@ MODE_CASES = [
     ("pi@high", PI, {"pi": 1}),
     ("pi@low", PI, {"pi": 2}),
     ("slider@at_max", SLIDER, {"slider": 1}),
+    ("afterburner@lit", (CASE_DIR / "engine_afterburner.yaml").read_text(), {"afterburner-stage": 1}),
 ]
 
 
