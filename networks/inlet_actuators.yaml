@@ -1,9 +1,10 @@
 # CCE-LIMX-style inlet variable geometry (paper Figures 5 and 6): the inlet ramp, the low-speed cowl lip
 # and the high-speed cowl lip, each a flap on its hinge driven by its own servo-valve-controlled actuator
 # (linear-actuator on a ground pivot), all three on ONE hydraulic supply: a pressure-compensated pump
-# driven at a fixed speed (open loop on speed, Table 1; the motor and pack are in
-# nozzle_flap_actuator.yaml, left out here to halve the per-step cost of this three-flap network), an
-# accumulator and a relief valve. The pump is sized for one flap moving at a time: when all three move at once the demand
+# on the shaft of a PM dc motor fed by a Li-ion pack (the nozzle network's motor and pack; Table 1: the
+# pump runs open loop on speed, a constant duty command and no speed feedback, so the speed droops a
+# little when the pump strokes up), an accumulator and a relief valve. The pump is sized for one flap
+# moving at a time: when all three move at once the demand
 # exceeds its delivery, the compensator is fully on stroke, the accumulator discharges and the supply
 # pressure sags (tests/networks/test_hydraulic_networks.py compares with only the LS cowl moving).
 #
@@ -25,7 +26,9 @@
 format-version: 1
 name: inlet_actuators
 nodes:
-  motor: {domain: rotational, boundary: {omega: 6000 rpm}}   # pump drive speed (open loop)
+  gnd: {domain: electrical, boundary: {V: 0 V}}
+  bus: {domain: electrical, init: {V: 270 V}}
+  motor: {domain: rotational, storage: {inertia: 3e-3 kg*m^2}, init: {omega: 6000 rpm}}  # rotor + pump
   reservoir: {domain: hydraulic, boundary: {p: 3 bar}}
   supply: {domain: hydraulic, storage: {volume: 0.5 L}, init: {p: 209.7 bar}, air_fraction: 0.002}
   return: {domain: hydraulic, init: {p: 3.01 bar}}
@@ -45,6 +48,11 @@ nodes:
   hs_cowl: {domain: hinge, model: hinge-flap, inertia: 1.0 kg*m^2, damping: 30 N*m*s/rad, friction_torque: 8 N*m,
         friction_omega: 0.01 rad/s, theta_min: -0.2 rad, theta_max: 0.6 rad, init: {theta: -0.1 rad, omega: 0}}
 elements:
+  pack: {type: battery, ports: {pos: bus, neg: gnd}, capacity: 5 A*h, resistance: 0.02 ohm, n_series: 66,
+         n_parallel: 4, soc_initial: 0.9}
+  drive_motor: {type: dc-motor, ports: {pos: bus, neg: gnd, shaft: motor}, resistance: 0.15 ohm,
+                inductance: 0.3 mH, k: 0.34 N*m/A, viscous: 1e-4 N*m*s/rad, coulomb: 0.05 N*m,
+                coulomb_speed: 10 rad/s, i_nominal: 20 A, v_nominal: 270 V, command: 0.80}
   pump: {type: hydraulic-pump-compensated, ports: {in: reservoir, out: supply, shaft: motor},
          displacement: 0.3 cm^3/revolution, rated_pressure: 210 bar, rated_speed: 6000 rpm,
          volumetric_efficiency: 0.93, mechanical_efficiency: 0.88, cutoff_pressure: 200 bar, band: 10 bar}
@@ -162,6 +170,7 @@ monitors:
   ramp_stall: {variable: controls.ramp_stall_margin.y, min: 0}
   ls_cowl_stall: {variable: controls.ls_cowl_stall_margin.y, min: 0}
   hs_cowl_stall: {variable: controls.hs_cowl_stall_margin.y, min: 0}
+  pack_soc: {variable: elements.pack.SOC, min: 0.1}
 solver:
   t_end: 10 s
   rtol: 1e-4

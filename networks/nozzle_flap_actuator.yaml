@@ -19,6 +19,12 @@
 # on the actuator's stall margin (a `sum` block, kN: rod force minus the force the supply can hold,
 # p_return A1 - p_supply A2 for the retracting load here; below 0 the cylinder stalls).
 #
+# Hinge reactions: the flap node reports the torque its hinge carries (applied - J alpha, here the hinge
+# friction) and its d'Alembert term m a_cg (mass and centre of mass of a uniform plate matching the
+# inertia); the load on the hinge pin is actuator.flap_force + gas_load.force - flap.inertial_force
+# (not summed here: a `sum` block promotes those outputs to unknowns and, as they hold d(omega)/dt, it
+# costs 70 % more steps).
+#
 # Time line: the flap closes gradually 0-5 s (0.5 -> 0.3 rad), quickly 5-6 s (-> 0.0 rad) and reaches
 # its final position (-0.1 rad) at 14 s. The gas pressure on the flap (opening it) rises 0-5 s,
 # fluctuates 5-6 s, then falls.
@@ -36,7 +42,9 @@ nodes:
   flap:
     domain: hinge
     model: hinge-flap
-    inertia: 1.5 kg*m^2
+    inertia: 1.5 kg*m^2   # about the hinge: a uniform 18 kg plate of chord 0.5 m, m c^2 / 3
+    mass: 18 kg
+    cg_x: 0.25 m          # mid-chord (flap-fixed, from the hinge)
     damping: 40 N*m*s/rad
     friction_torque: 10 N*m
     friction_omega: 0.01 rad/s

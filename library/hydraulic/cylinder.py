@@ -20,8 +20,6 @@ from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Event, Input, Output, Param, Port, Unknown
 from hitecc.model.registry import register
 
-CM3, KN = 1e6, 1e3  # residuals in cm^3/s and kN (raw Jacobian entries near 1, see hydraulic/nodes.py)
-
 CHAMBER_PARAMS = {
     "area_a": Param("m^2", bounds=(0.0, None), strictly_positive=True, doc="cap-side (A) piston area A1"),
     "area_b": Param("m^2", bounds=(0.0, None), strictly_positive=True, doc="rod-side (B) annulus area A2"),
@@ -60,14 +58,15 @@ def chamber_residuals(v, x, xdot):
     q_a = orifice_flow(cda, port_a.rho, port_a.p - p1, v["dp_laminar"])
     q_b = orifice_flow(cda, port_b.rho, port_b.p - p2, v["dp_laminar"])
     q_i = v["leakage"] * (p1 - p2)
-    v.residual("chamber_a", CM3 * (v1 / port_a.beta * v.der("p_a") + a1 * xdot - q_a + q_i))
-    v.residual("chamber_b", CM3 * (v2 / port_b.beta * v.der("p_b") - a2 * xdot - q_b - q_i))
+    v.residual("chamber_a", v1 / port_a.beta * v.der("p_a") + a1 * xdot - q_a + q_i)
+    v.residual("chamber_b", v2 / port_b.beta * v.der("p_b") - a2 * xdot - q_b - q_i)
     v.flow("A", Q=q_a)
     v.flow("B", Q=q_b)
-    v.output("Q_a", q_a)
-    v.output("Q_b", q_b)
-    v.output("hydraulic_power", port_a.p * q_a + port_b.p * q_b)
-    v.output("stroke_available", v["stroke"] + 0.0 * x)
+    if v.outputs_wanted:  # outputs only: skipped inside the solve
+        v.output("Q_a", q_a)
+        v.output("Q_b", q_b)
+        v.output("hydraulic_power", port_a.p * q_a + port_b.p * q_b)
+        v.output("stroke_available", v["stroke"] + 0.0 * x)
     return p1 * a1 - p2 * a2
 
 
@@ -78,7 +77,7 @@ def seal_friction(v, xdot):
 
 CHAMBER_UNKNOWNS = {"p_a": Unknown("Pa", 1e6, differential=True, doc="A-chamber pressure"),
                     "p_b": Unknown("Pa", 1e6, differential=True, doc="B-chamber pressure")}
-CHAMBER_EQUATIONS = {"chamber_a": Equation("cm^3/s", 10.0), "chamber_b": Equation("cm^3/s", 10.0)}
+CHAMBER_EQUATIONS = {"chamber_a": Equation("m^3/s", 1e-5), "chamber_b": Equation("m^3/s", 1e-5)}
 CHAMBER_OUTPUTS = {"Q_a": Output("m^3/s", 1e-4, "port flow into chamber A"),
                    "Q_b": Output("m^3/s", 1e-4, "port flow into chamber B"),
                    "hydraulic_power": Output("W", 1e3, "p_A Q_a + p_B Q_b: power delivered at the ports"),
@@ -126,7 +125,7 @@ class HydraulicCylinder(Component):
     unknowns = {"x": Unknown("m", "stroke", differential=True, trim="freeze"),
                 "v": Unknown("m/s", 0.1, differential=True, trim="freeze"),
                 **CHAMBER_UNKNOWNS}
-    equations = {"kinematics": Equation("m/s", 0.1), "dynamics": Equation("kN", 1.0), **CHAMBER_EQUATIONS}
+    equations = {"kinematics": Equation("m/s", 0.1), "dynamics": Equation("N", 1e3), **CHAMBER_EQUATIONS}
     outputs = {"rod_force": Output("N", 1e3), "hydraulic_force": Output("N", 1e3),
                "position": Output("m", 0.1, "piston position x"), **CHAMBER_OUTPUTS}
     sizing = CHAMBER_SIZING
@@ -141,11 +140,12 @@ class HydraulicCylinder(Component):
         f_rod = f_hyd - seal_friction(v, vel)
         force = v["force"]
         v.residual("kinematics", np.where(free, v.der("x") - vel, v.der("x")))
-        v.residual("dynamics", np.where(free, v["mass"] * v.der("v") - f_rod - force, v["mass"] * v.der("v")) / KN)
-        v.output("rod_force", f_rod)
-        v.output("hydraulic_force", f_hyd)
-        v.output("position", x)
-        v.output("mechanical_power", f_rod * vel)
+        v.residual("dynamics", np.where(free, v["mass"] * v.der("v") - f_rod - force, v["mass"] * v.der("v")))
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("rod_force", f_rod)
+            v.output("hydraulic_force", f_hyd)
+            v.output("position", x)
+            v.output("mechanical_power", f_rod * vel)
         f_net = f_hyd + force
         stop_events(v, x, 0.0, v["stroke"], f_net)
 

@@ -17,8 +17,6 @@ from hitecc.model.declarations import Equation, Event, Input, Output, Param, Por
 from hitecc.model.registry import register
 from hitecc.model.smooth import signed_sqrt
 
-# Residuals in cm^3/s, bar and kN (see nodes.py: raw Jacobian entries near 1).
-CM3, BAR = 1e6, 1e5
 OPENING_SMOOTHING = 0.002  # width of the smooth corner where a metering land opens (normalised opening)
 
 
@@ -72,12 +70,13 @@ class _Pump(Component):
         v.flow("in", Q=q)
         v.flow("out", Q=-q)
         v.flow("shaft", torque=torque)
-        v.output("Q", q)
-        v.output("dp", dp)
-        v.output("shaft_torque", torque)
-        v.output("shaft_power", torque * omega)
-        v.output("hydraulic_power", q * dp)
-        v.output("displacement_fraction", frac)
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("Q", q)
+            v.output("dp", dp)
+            v.output("shaft_torque", torque)
+            v.output("shaft_power", torque * omega)
+            v.output("hydraulic_power", q * dp)
+            v.output("displacement_fraction", frac)
 
 
 @register("hydraulic-pump")
@@ -157,11 +156,12 @@ class ReliefValve(Component):
         pc = v["cracking_pressure"]
         q_open = v["gradient"] * smooth_ramp(dp - pc, 0.01 * pc)
         q = q_open + v["gradient"] * v["leakage"] * dp
-        v.output("Q_open", q_open)
         v.flow("in", Q=q)
         v.flow("out", Q=-q)
-        v.output("Q", q)
-        v.output("dp", dp)
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("Q_open", q_open)
+            v.output("Q", q)
+            v.output("dp", dp)
 
 
 CHARGED, EMPTY = 0, 1
@@ -197,7 +197,7 @@ class Accumulator(Component):
         "dp_laminar": Param("Pa", 1e4, (0.0, None), "laminar transition dp", strictly_positive=True),
     }
     unknowns = {"p_g": Unknown("Pa", 1e6, differential=True, init="precharge")}
-    equations = {"gas": Equation("cm^3/s", 100.0)}
+    equations = {"gas": Equation("m^3/s", 1e-4)}
     outputs = {"gas_volume": Output("m^3", 1e-3), "oil_volume": Output("m^3", 1e-3), "Q": Output("m^3/s", 1e-4)}
     modes = ("charged", "empty")
     events = {"empty": Event("oil side empties"), "refill": Event("port pressure rises above the precharge")}
@@ -212,11 +212,12 @@ class Accumulator(Component):
         charged = v.mode == CHARGED
         q = np.where(charged, orifice_flow(v["cd"] * v["neck_area"], port.rho, port.p - pg, v["dp_laminar"]), 0.0)
         rate = v.der("p_g")
-        v.residual("gas", CM3 * np.where(charged, vg / (n * pg) * rate - q, v0 / (n * p0) * rate))
+        v.residual("gas", np.where(charged, vg / (n * pg) * rate - q, v0 / (n * p0) * rate))
         v.flow("a", Q=q)
-        v.output("gas_volume", vg)
-        v.output("oil_volume", v0 - vg)
-        v.output("Q", q)
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("gas_volume", vg)
+            v.output("oil_volume", v0 - vg)
+            v.output("Q", q)
         v.event("empty", np.where(charged, p0 - pg, -1.0))
         v.event("refill", np.where(charged, -1.0, port.p - p0))
 
@@ -265,9 +266,10 @@ class HydraulicLine(Component):
         q = 2.0 * dp / (r_lam + np.sqrt(r_lam * r_lam + 4.0 * k_turb * np.abs(dp)))
         v.flow("a", Q=q)
         v.flow("b", Q=-q)
-        v.output("Q", q)
-        v.output("dp", dp)
-        v.output("Re", np.abs(q) * d * rho / (area * mu))
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("Q", q)
+            v.output("dp", dp)
+            v.output("Re", np.abs(q) * d * rho / (area * mu))
 
 
 @register("servo-valve")
@@ -332,6 +334,7 @@ class ServoValve(Component):
         v.flow("T", Q=-(q_at + q_bt))
         v.flow("A", Q=q_at - q_pa)
         v.flow("B", Q=q_bt - q_pb)
-        v.output("Q_A", q_pa - q_at)
-        v.output("Q_B", q_pb - q_bt)
-        v.output("Q_supply", q_pa + q_pb)
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            v.output("Q_A", q_pa - q_at)
+            v.output("Q_B", q_pb - q_bt)
+            v.output("Q_supply", q_pa + q_pb)

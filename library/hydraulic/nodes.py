@@ -15,10 +15,8 @@ from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Output, Param, Unknown
 from hitecc.model.registry import register
 
-# Flow balances are written in cm^3/s and pressures fixed in bar: residuals near 1 keep the raw
-# Jacobian within the dense LU's pivot check (SI m^3/s per Pa entries are ~1e-11).
-CM3 = 1e6  # cm^3 per m^3
-BAR = 1e5
+# Residuals are SI (m^3/s, Pa) with nominal SI scales: the linear solver equilibrates the
+# Jacobian (hitecc/solve/linear.py), so entries of 1e-11 m^3/(s Pa) next to 1e3 are no problem.
 
 OIL_PARAMS = {
     "fluid": Param(choices=oil_names(), default="mil-prf-5606", doc="hydraulic oil (library/data/hydraulic)"),
@@ -51,15 +49,32 @@ class _HydraulicNode(Component):
             group.cache["oils"] = groups
         return groups
 
+    @staticmethod
+    def _flags(v) -> tuple[bool, bool]:
+        """(any bulk-modulus override, any entrained air) of the group: parameters, computed once.
+        Without them beta_e = beta_l exactly, so the two steps are skipped."""
+        flags = v.group.cache.get("oil_flags")
+        if flags is None:
+            flags = (bool(np.any(v["bulk_modulus"] > 0.0)), bool(np.any(v["air_fraction"] > 0.0)))
+            v.group.cache["oil_flags"] = flags
+        return flags
+
     def properties(self, v) -> None:
         p = v["p"]
-        rho, mu, beta_l = np.empty(v.n), np.empty(v.n), np.empty(v.n)
-        for model, sel, terms in self.oil_groups(v.group):
-            rho[sel], beta_l[sel] = model.liquid_state(p[sel], terms)
-            mu[sel] = rho[sel] * terms["nu"]
-        override = v["bulk_modulus"]
-        beta_l = np.where(override > 0.0, override, beta_l)
-        beta = effective_bulk_modulus(beta_l, p, v["air_fraction"], v["polytropic_index"])
+        groups = self.oil_groups(v.group)
+        if len(groups) == 1:
+            model, _, terms = groups[0]
+            rho, beta_l = model.liquid_state(p, terms)
+            mu = rho * terms["nu"]
+        else:
+            rho, mu, beta_l = np.empty(v.n), np.empty(v.n), np.empty(v.n)
+            for model, sel, terms in groups:
+                rho[sel], beta_l[sel] = model.liquid_state(p[sel], terms)
+                mu[sel] = rho[sel] * terms["nu"]
+        override, air = self._flags(v)
+        if override:
+            beta_l = np.where(v["bulk_modulus"] > 0.0, v["bulk_modulus"], beta_l)
+        beta = effective_bulk_modulus(beta_l, p, v["air_fraction"], v["polytropic_index"]) if air else beta_l
         v.set_prop("rho", rho)
         v.set_prop("mu", mu)
         v.set_prop("beta", beta)
@@ -77,10 +92,10 @@ class HydraulicJunction(_HydraulicNode):
     """
 
     unknowns = {"p": Unknown("Pa", 1e6)}
-    equations = {"volume": Equation("cm^3/s", 100.0)}
+    equations = {"volume": Equation("m^3/s", 1e-4)}
 
     def evaluate(self, v) -> None:
-        v.residual("volume", CM3 * v.inflow("Q"))
+        v.residual("volume", v.inflow("Q"))
 
 
 @register("hydraulic-volume")
@@ -99,11 +114,11 @@ class HydraulicVolume(_HydraulicNode):
     outputs = {**_HydraulicNode.outputs,
                "compression_flow": Output("m^3/s", 1e-5, "(V / beta) dp/dt, absorbed by compression")}
     unknowns = {"p": Unknown("Pa", 1e6, differential=True)}
-    equations = {"volume": Equation("cm^3/s", 100.0)}
+    equations = {"volume": Equation("m^3/s", 1e-4)}
 
     def evaluate(self, v) -> None:
         stored = v["volume"] / v.prop("beta") * v.der("p")
-        v.residual("volume", CM3 * (stored + v.inflow("Q")))
+        v.residual("volume", stored + v.inflow("Q"))
         v.output("compression_flow", stored)
 
 
@@ -120,7 +135,7 @@ class HydraulicBoundary(_HydraulicNode):
     actuated = "p_set"
     balance_equations = ()
     unknowns = {"p": Unknown("Pa", 1e6)}
-    equations = {"p_fixed": Equation("bar", 10.0)}
+    equations = {"p_fixed": Equation("Pa", 1e6)}
 
     def evaluate(self, v) -> None:
-        v.residual("p_fixed", (v["p"] - v["p_set"]) / BAR)
+        v.residual("p_fixed", v["p"] - v["p_set"])

@@ -51,19 +51,27 @@ class LinearActuator(Component):
         (V2/beta_B) dp_b/dt = Q_B + A2 dx/dt + Q_i,   V2 = V2d + A2 (S - x)
     Rod force on the flap: F = p_a A1 - p_b A2 - F_f(dx/dt) - m_p d2x/dt2,
     torque on the flap = F L' (torque into the element = -F L').
+    Reactions, u = (P - G) / L the unit vector from the ground pivot to the attachment point P:
+        force on the flap at P:       F u                          (flap_force_x/_y)
+        load on the ground pivot:    -(F + m_p d2x/dt2) u = -(p_a A1 - p_b A2 - F_f) u  (pivot_force_x/_y)
+    The barrel carries the pressure and seal forces to the pivot; the piston's d'Alembert force
+    -m_p d2x/dt2 u acts on the rod only (the piston moves along the axis: the transverse
+    acceleration of the rotating actuator is not modelled, nor the barrel's mass), so the two
+    reactions differ by it. The hinge pin's reaction follows from the flap node's balance
+    (hinge-flap: H = m a_cg - sum of the forces on the flap).
     Stroke limits are mapped to angle limits: the flap node's stops end the motion, and the
     build-time check (validate) requires 0 <= x <= S, L > 0 and no dead centre (L' != 0)
     over [theta_min, theta_max], which must contain the flap's travel.
     Parameters: pivot_x, pivot_y, attach_x, attach_y [m], retracted_length L0 [m], theta_min,
     theta_max [rad], piston_mass [kg], and the chamber parameters of hydraulic-cylinder.
-    Outputs: rod_force [N], position x [m], moment_arm L' [m], length L [m], hinge torque [N m],
-    pivot_force_x/_y [N] (load on the ground pivot, -F u, u = (P - G)/L), hinge_force_x/_y [N]
-    (the actuator's force on the flap, F u, which the hinge reacts with flap inertia neglected),
-    pivot_load |F| [N], Q_a, Q_b [m^3/s] (port flows into the chambers), hydraulic_power [W]
+    Outputs: rod_force F [N], position x [m], moment_arm L' [m], length L [m], hinge torque F L' [N m],
+    pivot_force_x/_y [N] (load on the ground pivot, above), flap_force_x/_y [N] (the rod's force on
+    the flap, F u), pivot_load [N] (|p_a A1 - p_b A2 - F_f|, the magnitude of the pivot load),
+    Q_a, Q_b [m^3/s] (port flows into the chambers), hydraulic_power [W]
     (p_A Q_a + p_B Q_b, node pressures), mechanical_power [W] (F dx/dt, the power into the flap),
     stroke_available [m] (S).
     Sizing rows (JSON summary): peak and RMS rod force, peak chamber pressures, stroke used
-    (max - min of x) and available, peak port flows, peak hydraulic power.
+    (max - min of x) and available, peak port flows, peak hydraulic power, peak pivot load.
     """
 
     ports = {"A": Port("hydraulic", "cap side"), "B": Port("hydraulic", "rod side"),
@@ -74,9 +82,10 @@ class LinearActuator(Component):
     outputs = {"rod_force": Output("N", 1e3), "position": Output("m", 0.1), "moment_arm": Output("m", 0.1),
                "length": Output("m", 0.1), "torque": Output("N*m", 1e3),
                "pivot_force_x": Output("N", 1e3), "pivot_force_y": Output("N", 1e3),
-               "hinge_force_x": Output("N", 1e3), "hinge_force_y": Output("N", 1e3),
+               "flap_force_x": Output("N", 1e3, "rod force on the flap, x"),
+               "flap_force_y": Output("N", 1e3, "rod force on the flap, y"),
                "pivot_load": Output("N", 1e3), **CHAMBER_OUTPUTS}
-    sizing = CHAMBER_SIZING
+    sizing = {**CHAMBER_SIZING, "peak_pivot_load": ("max", "pivot_load")}
 
     @classmethod
     def validate(cls, group) -> None:
@@ -118,18 +127,20 @@ class LinearActuator(Component):
         xdot = arm * omega
         xddot = arm * hinge.der("omega") + curv * omega * omega
         f_hyd = chamber_residuals(v, x, xdot)
-        force = f_hyd - seal_friction(v, xdot) - v["piston_mass"] * xddot
+        f_barrel = f_hyd - seal_friction(v, xdot)  # what the barrel carries to the ground pivot
+        force = f_barrel - v["piston_mass"] * xddot
         torque = force * arm
         v.flow("hinge", torque=-torque)
-        ux, uy = dx / length, dy / length
-        v.output("rod_force", force)
-        v.output("position", x)
-        v.output("moment_arm", arm)
-        v.output("length", length)
-        v.output("torque", torque)
-        v.output("pivot_force_x", -force * ux)
-        v.output("pivot_force_y", -force * uy)
-        v.output("hinge_force_x", force * ux)
-        v.output("hinge_force_y", force * uy)
-        v.output("pivot_load", np.abs(force))
-        v.output("mechanical_power", force * xdot)
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            ux, uy = dx / length, dy / length
+            v.output("rod_force", force)
+            v.output("position", x)
+            v.output("moment_arm", arm)
+            v.output("length", length)
+            v.output("torque", torque)
+            v.output("pivot_force_x", -f_barrel * ux)
+            v.output("pivot_force_y", -f_barrel * uy)
+            v.output("flap_force_x", force * ux)
+            v.output("flap_force_y", force * uy)
+            v.output("pivot_load", np.abs(f_barrel))
+            v.output("mechanical_power", force * xdot)

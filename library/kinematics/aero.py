@@ -24,7 +24,10 @@ class AeroLoad(Component):
     element = -direction * M.
     Parameters: chord c [m], span b [m], direction (+1 or -1).
     Outputs: hinge_moment [N m] (on the flap), normal_force [N], center_of_pressure [m] (c/2 at N = 0),
-    force_x, force_y [N] (the load on the flap, normal to its chord; the hinge reacts it).
+    force_x, force_y [N] (the load on the flap, N along the chord normal (-sin theta, cos theta)
+    times direction). It acts at the centre of pressure; the hinge pin's reaction is the flap's
+    balance H = m a_cg - sum of the forces on the flap (hinge-flap), with this force among them, so
+    the flap's inertia enters the hinge reaction through its node, not here.
     """
 
     ports = {"hinge": Port("hinge", "the flap")}
@@ -43,11 +46,12 @@ class AeroLoad(Component):
         normal = b * c * 0.5 * (ph + pt)
         moment = sign * b * c * c * (ph / 6.0 + pt / 3.0)
         v.flow("hinge", torque=-moment)
-        safe = np.where(np.abs(normal) > 0.0, normal, 1.0)
-        v.output("hinge_moment", moment)
-        v.output("normal_force", normal)
-        v.output("center_of_pressure", np.where(np.abs(normal) > 0.0, sign * moment / safe, 0.5 * c))
-        theta = v.port("hinge").theta
-        # the chord-normal (rotated +90 deg from the chord), towards which direction +1 pushes
-        v.output("force_x", -sign * normal * np.sin(theta))
-        v.output("force_y", sign * normal * np.cos(theta))
+        if v.outputs_wanted:  # outputs only: skipped inside the solve
+            safe = np.where(np.abs(normal) > 0.0, normal, 1.0)
+            v.output("hinge_moment", moment)
+            v.output("normal_force", normal)
+            v.output("center_of_pressure", np.where(np.abs(normal) > 0.0, sign * moment / safe, 0.5 * c))
+            theta = v.port("hinge").theta
+            # the chord-normal (rotated +90 deg from the chord), towards which direction +1 pushes
+            v.output("force_x", -sign * normal * np.sin(theta))
+            v.output("force_y", sign * normal * np.cos(theta))

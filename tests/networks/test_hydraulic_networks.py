@@ -16,6 +16,8 @@
   cylinder's net intake. To 1e-6.
 - Supply-pressure sag of the inlet when all three flaps move at once vs the LS cowl alone (overrides).
 - Sizing rows and warnings (relief opening, cylinder stall) in the JSON summary.
+- Both pumps on a dc motor and battery, open loop on speed: the speed droops by less than 3 %, and the
+  pack's energy drawn is the integral of its recorded terminal power.
 """
 
 from __future__ import annotations
@@ -79,8 +81,9 @@ def test_inlet_flow_into_the_cylinders_balances_the_shared_supply(inlet):
     assert np.max(err) < 1e-3 and err[0] < 1e-9 and err[-1] < 1e-6, (np.max(err), err[0], err[-1])
 
 
-def test_nozzle_pump_on_the_motor_runs_open_loop(nozzle):
-    r = nozzle
+@pytest.mark.parametrize("network", ["nozzle", "inlet"])
+def test_pump_on_the_motor_runs_open_loop(network, request):
+    r = request.getfixturevalue(network)
     speed = r["nodes.motor.omega"]
     # constant duty command, no speed loop: the speed droops when the pump strokes up, by at most a few %
     assert np.all(np.abs(speed / (2 * np.pi * 100.0) - 1.0) < 0.03)
@@ -206,10 +209,12 @@ def test_sizing_rows_in_the_summary(inlet, tmp_path, networks_dir):
     assert not any(m["exceeded"] for m in s["monitors"])
 
 
-def test_nozzle_sizing_has_the_battery_energy(nozzle):
-    rows = nozzle.sizing["elements.pack"]
+@pytest.mark.parametrize("network", ["nozzle", "inlet"])
+def test_sizing_has_the_battery_energy(network, request):
+    r = request.getfixturevalue(network)
+    rows = r.sizing["elements.pack"]
     assert rows["energy_drawn"]["value"] == pytest.approx(
-        nozzle["elements.pack.energy"][-1] - nozzle["elements.pack.energy"][0], rel=1e-12)
+        r["elements.pack.energy"][-1] - r["elements.pack.energy"][0], rel=1e-12)
     assert rows["energy_drawn"]["value"] > 0.0
 
 

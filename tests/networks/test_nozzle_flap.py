@@ -3,7 +3,8 @@
 Checks against the schedule and independent geometry: the flap follows theta_cmd; the recorded
 moment arm is the law-of-cosines dL/dtheta at the recorded angle; the gas load peaks at 6 s while
 the pivot load (rod force = hinge moment / arm, the arm growing as the flap closes) peaks earlier;
-the pump's compensator holds the supply near its cut-off plus band.
+the pump's compensator holds the supply near its cut-off plus band; the hinge reaction torque
+(applied - J alpha) is the hinge friction law.
 """
 
 from __future__ import annotations
@@ -57,3 +58,19 @@ def test_pivot_load_peaks_before_the_gas_load(run):
 def test_supply_held_by_the_compensator(run):
     p = run["nodes.supply.p"]
     assert 200e5 < np.min(p) and np.max(p) < 215e5
+
+
+def test_hinge_reaction_torque_is_the_hinge_friction(run):
+    # reaction = applied - J alpha; the flap never reaches a stop, so the hinge carries its own friction
+    # law c omega + T_c tanh(omega / w_s) (the YAML's 40 N m s/rad, 10 N m, 0.01 rad/s), written here.
+    # Between steps the recorded values are dense output, where the balance holds to the interpolation
+    # error only.
+    omega = run["nodes.flap.omega"]
+    friction = 40.0 * omega + 10.0 * np.tanh(omega / 0.01)
+    applied = run["nodes.flap.applied_torque"]
+    reaction = run["nodes.flap.reaction_torque"]
+    assert np.max(np.abs(reaction - friction)) < 1e-2 * np.max(np.abs(applied))
+    np.testing.assert_allclose(reaction + run["nodes.flap.inertia_torque"], applied, rtol=1e-12, atol=1e-12)
+    assert run.sizing["nodes.flap"]["peak_reaction_torque"]["value"] == pytest.approx(np.max(np.abs(reaction)))
+    # the gas moment and the rod torque nearly cancel: the flap's own inertia torque is small but not zero
+    assert 0.0 < np.max(np.abs(run["nodes.flap.inertia_torque"])) < 0.2 * np.max(np.abs(applied))

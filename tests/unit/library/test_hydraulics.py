@@ -88,8 +88,11 @@ def test_blocked_cylinder_oscillation_period_from_a_run(tmp_path):
     # port orifices couple within nanoseconds, so they simply add to the chamber volumes.
     vn = 1e-9
     omega = np.sqrt(BETA / MASS * (A1**2 / (V1 + vn) + A2**2 / (V2 + vn)))
+    dt_max = 2.0 * np.pi / omega / 50.0  # the bound: dt_max at most T/50
     text = cylinder_net(BLOCKED_B.replace("init:", f"storage: {{volume: {vn}}}, init:"), p_a=P_HOLD + 2e5,
-                        cyl_trim=", trim: freeze").replace(
+                        cyl_trim=", trim: freeze",
+                        solver=f"{{t_end: 0.1 s, rtol: 1e-8, atol: 1e-10, dt_max: {dt_max}, output_interval: 0.2 ms}}"
+                        ).replace(
         "a: {domain: hydraulic, init:", f"a: {{domain: hydraulic, storage: {{volume: {vn}}}, trim: freeze, init:")
     text = text.replace("storage: {volume: 1e-09}, init:", "storage: {volume: 1e-09}, trim: freeze, init:", 1)
     r = Simulation.from_file(write(tmp_path, text)).run()

@@ -64,7 +64,7 @@ def singular_matrices(n: int):
     """Matrices that are singular in floating point: every LU meets an exactly zero pivot.
 
     (Like SuperLU before, the sparse backends detect exactly zero pivots only; the dense one also
-    rejects a pivot ratio below 1e-14.)
+    rejects a pivot ratio below 1e-14 on the equilibrated matrix, see test_equilibration.py.)
     """
     a = random_system(n, 5).tolil()
     a[:, n // 2] = 0.0
