@@ -23,7 +23,8 @@ def node_variables(spec) -> set[str]:
 NETWORKS = sorted((Path(__file__).parents[2] / "networks").glob("*.yaml"))
 # node variables by domain (unknowns + published outputs), from the node model docstrings
 NODE_VARIABLES = {"liquid": ("p", "h", "T", "rho"), "gas": ("p", "T"), "thermal": ("T",), "rotational": ("omega",),
-                  "electrical": ("V",), "hydraulic": ("p", "rho", "beta"), "hinge": ("theta", "omega", "mode")}
+                  "electrical": ("V",), "hydraulic": ("p", "rho", "beta"), "hinge": ("theta", "omega", "mode"),
+                  "gaspath": ("Pt", "Tt", "far", "h")}
 TIMING_KEYS = ("load_s", "trim_s", "transient_s", "record_s", "total_s")
 SOLVER_KEYS = ("steps", "newton_iterations", "jacobians", "factorisations", "colours", "rejected_steps", "events")
 

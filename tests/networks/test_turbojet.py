@@ -150,7 +150,7 @@ def test_spool_up_settles_on_the_pla_100_trim(spool_up, trim50, trim100):
 def check_nozzle(values: dict[str, np.ndarray]) -> None:
     regime = values["elements.nozzle.regime"]
     assert np.all(np.isin(regime, [0.0, 1.0, 2.0, 3.0]))
-    npr = values["nodes.st5.Pt"] / values["nodes.fs.p_amb"]
+    npr = values["nodes.st7.Pt"] / values["nodes.fs.p_amb"]
     np.testing.assert_allclose(values["elements.nozzle.npr"], npr, rtol=1e-12)
     # NPR ~20 against A9/A8 ~2.5 (design NPR ~16 for gamma 1.3): choked and under-expanded
     assert np.all(regime == 3.0)
@@ -166,6 +166,6 @@ def test_monitors_and_nozzle_regimes(which, request):
     assert np.all(r["nodes.st4.Tt"] < 1700.0)
     assert np.all(r["elements.comp.surge_margin"] > 0.05)
     assert np.all(r["elements.comp.off_map_speed"] == 0.0) and np.all(r["elements.comp.off_map_line"] == 0.0)
-    names = ("elements.nozzle.regime", "nodes.st5.Pt", "nodes.fs.p_amb", "elements.nozzle.npr",
+    names = ("elements.nozzle.regime", "nodes.st7.Pt", "nodes.fs.p_amb", "elements.nozzle.npr",
              "elements.nozzle.mach_throat", "elements.nozzle.p_exit", "elements.nozzle.mach_exit")
     check_nozzle({n: r[n] for n in names})

@@ -192,7 +192,8 @@ def test_schema_lists_every_registered_type():
     for name, cls in registry.all_types("node").items():
         entry = defs[f"node-model.{name}"]
         assert set(entry["properties"]["storage"]["properties"]) == set(cls.params)
-        assert set(entry["properties"]["boundary"]["required"]) == set(cls.boundary_keys)
+        required = {k for k, i in cls.boundary_keys.items() if cls.inputs[i].default is None}
+        assert set(entry["properties"]["boundary"]["required"]) == required
 
 
 def test_parameter_descriptions_carry_unit_bounds_and_default():

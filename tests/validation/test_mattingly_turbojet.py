@@ -22,7 +22,9 @@ from hitecc.simulate import Simulation
 NETWORK = Path(__file__).resolve().parents[2] / "networks" / "turbojet.yaml"
 LHV = 42.8e6  # J/kg, Mattingly's h_PR for hydrocarbon fuel (18 400 Btu/lbm)
 # the design point at Mach 2.5 as the steady run: PLA 100 and the flight Mach number held
+# the unlit afterburner's 2 % loss is not part of Mattingly's dry turbojet
 COMMON = ["inputs.pla={constant: 100}", "inputs.mach={constant: 2.5}", "elements.nozzle.expansion=ideal",
+          "elements.ab1.dPqP_unlit=0",
           f"elements.burner.lhv={LHV}"]
 
 
