@@ -317,7 +317,8 @@ class System:
         with directional differences of F (one evaluation each) until the correction is below `tol`
         relative to the largest scaled rate (the differences' own noise is about 1e-5 of it). Three to
         four evaluations instead of two Newton solves to 1e-13 (up to 900 evaluations when those
-        stall); the two agree to about 1e-4 (the nonlinear one is a secant over dt, this the tangent).
+        stall); the two agree to 1e-4..1e-3 of the largest rate (the nonlinear one is a secant over dt,
+        this the tangent; tests/unit/integrate/test_linear_rates.py).
         """
         algebraic = ~self.differential
         if not algebraic.any():

@@ -42,8 +42,11 @@ class EvalContext:
 
     def _fresh_inflow(self) -> dict[str, dict[str, np.ndarray]]:
         layout = self.layout
-        return {d: {name: np.zeros(n) for name in layout.domains[d].through_names()}
-                for d, n in layout.domain_sizes.items()}
+        spec = layout.__dict__.get("_inflow_spec")  # (domain, through names, size), fixed with the layout
+        if spec is None:
+            spec = layout._inflow_spec = [(d, tuple(layout.domains[d].through_names()), n)
+                                          for d, n in layout.domain_sizes.items()]
+        return {d: {name: np.zeros(n) for name in names} for d, names, n in spec}
 
     @classmethod
     def derived(cls, base: EvalContext, y: np.ndarray, yd: np.ndarray, fresh_props, fresh_outputs) -> EvalContext:
@@ -121,15 +124,23 @@ class View:
     # -- values -----------------------------------------------------------
     def __getitem__(self, name: str) -> np.ndarray:
         g = self.group
-        idx = g.unknown_idx.get(name)
-        if idx is not None:
-            return self.ctx.y[idx]
-        slot = g.inputs.get(name)
-        if slot is not None:
-            return slot.values(self.ctx)
-        if name in g.params:
+        kind = g.value_kind.get(name)
+        if kind is None:  # first use of the name: unknown (0), input (1) or parameter (2)
+            if name in g.unknown_idx:
+                kind = 0
+            elif name in g.inputs:
+                kind = 1
+            elif name in g.params:
+                kind = 2
+            else:
+                raise KeyError(f"{g.cls.__name__} has no unknown, input or parameter {name!r}")
+            g.value_kind[name] = kind
+        if kind == 2:
             return g.params[name]
-        raise KeyError(f"{g.cls.__name__} has no unknown, input or parameter {name!r}")
+        if kind == 0:
+            return self.ctx.y[g.unknown_idx[name]]
+        slot = g.inputs[name]
+        return slot.base if slot._constant else slot.values(self.ctx)
 
     def der(self, name: str) -> np.ndarray:
         """Time derivative of one of the group's own differential unknowns."""
@@ -201,6 +212,17 @@ class View:
             inflow[name] += summed
             if log is not None:
                 log.append((g.port_domain[port], name, None, summed))
+
+    @property
+    def params_fixed(self) -> bool:
+        """Whether the group's parameters stay as loaded for the whole run (no design point varies one
+        of them, hitecc.assembly.design): only then may a kernel cache values derived from them."""
+        g = self.group
+        fixed = g.cache.get("params_fixed")
+        if fixed is None:
+            varied = getattr(self.ctx.layout, "design_unknowns", None) or ()
+            fixed = g.cache["params_fixed"] = not any(d.gid == g.gid for d in varied)
+        return fixed
 
     @property
     def outputs_wanted(self) -> bool:

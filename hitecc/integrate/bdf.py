@@ -128,10 +128,12 @@ class BDFStepper:
 
     # -- state -------------------------------------------------------------------------------------
 
-    def restart(self, t: float, y: np.ndarray, yd: np.ndarray, h: float) -> None:
+    def restart(self, t: float, y: np.ndarray, yd: np.ndarray, h: float, keep_jacobians: bool = False) -> None:
         """Begin again at order 1 from a consistent (y, yd), e.g. after an event or breakpoint.
 
-        The Jacobians are dropped: inputs or modes may have changed the equations.
+        The Jacobians are dropped (modes may have changed the equations) unless `keep_jacobians`:
+        after a breakpoint only the inputs' values may have jumped, and the kept pair is refreshed,
+        as always, as soon as Newton fails with it.
         """
         n = self.problem.n
         self.t = float(t)
@@ -143,7 +145,8 @@ class BDFStepper:
         self.D = np.zeros((MAX_ORDER + 3, n))
         self.D[0] = self.y
         self.D[1] = self.yd * self.h
-        self.Jy = self.Jyd = None
+        if not keep_jacobians:
+            self.Jy = self.Jyd = None
         self.LU = None
         self.lu_c = None
         self._update_weights()

@@ -229,7 +229,8 @@ class _Run:
         if hook is not None:  # sampled (discrete-rate) observers update here
             y = hook(t, y, st.yd.copy())
         y, yd = self.problem.consistent_init(t, y)
-        st.restart(t, y, yd, self._restart_h(t, y, yd))
+        # the equations are the same ones (no mode changed): the Jacobians are kept, only stale
+        st.restart(t, y, yd, self._restart_h(t, y, yd), keep_jacobians=True)
         self.g = self._event_values(t, st.y, st.yd)
         self.target, self.pending = None, {}
         # Inputs may jump at a breakpoint: a function pushed from < 0 to >= 0 by the jump fires here.

@@ -84,6 +84,8 @@ class DCMotor(Component):
         v.flow("pos", I=d * i)
         v.flow("neg", I=-d * i)
         v.flow("shaft", torque=-t_shaft)
+        if not v.outputs_wanted:
+            return
         p_in = d * supply * i
         p_out = t_shaft * omega
         copper, fric = v["resistance"] * i * i, friction * omega

@@ -85,19 +85,24 @@ def pchip_eval(tables, q: np.ndarray) -> np.ndarray:
     """Value of each instance's table at q: cubic Hermite inside, linear with the end
     slope outside, so the curve stays C1 when an iterate (or a deep discharge) leaves the table."""
     ax, val, slope, lengths = tables
-    rows = np.arange(len(q))
-    last = lengths - 1
-    x_lo, x_hi = ax[rows, 0], ax[rows, last]
-    u = np.clip(q, x_lo, x_hi)
-    k = np.clip((ax <= u[:, None]).sum(axis=1) - 1, 0, lengths - 2)
-    x0, x1 = ax[rows, k], ax[rows, k + 1]
+    # flat indices into the (instances, width) tables: np.take is cheaper than 2-D fancy indexing
+    base = np.arange(len(q)) * ax.shape[1]
+    last = base + lengths - 1
+    fax, fval, fslope = ax.ravel(), val.ravel(), slope.ravel()
+    x_lo, x_hi = fax.take(base), fax.take(last)
+    u = np.minimum(np.maximum(q, x_lo), x_hi)  # np.clip without its Python-level overhead
+    k = base + np.minimum(np.maximum((ax <= u[:, None]).sum(axis=1) - 1, 0), lengths - 2)
+    k1 = k + 1
+    x0, x1 = fax.take(k), fax.take(k1)
     h = x1 - x0
     s = (u - x0) / h
-    y0, y1 = val[rows, k], val[rows, k + 1]
-    d0, d1 = slope[rows, k] * h, slope[rows, k + 1] * h
+    y0, y1 = fval.take(k), fval.take(k1)
+    d0, d1 = fslope.take(k) * h, fslope.take(k1) * h
     s2, s3 = s * s, s * s * s
     y = y0 * (2 * s3 - 3 * s2 + 1) + d0 * (s3 - 2 * s2 + s) + y1 * (3 * s2 - 2 * s3) + d1 * (s3 - s2)
     below, above = q < x_lo, q > x_hi
-    y = np.where(below, val[rows, 0] + slope[rows, 0] * (q - x_lo), y)
-    y = np.where(above, val[rows, last] + slope[rows, last] * (q - x_hi), y)
+    if below.any():  # (the usual case, inside the table, needs neither)
+        y = np.where(below, fval.take(base) + fslope.take(base) * (q - x_lo), y)
+    if above.any():
+        y = np.where(above, fval.take(last) + fslope.take(last) * (q - x_hi), y)
     return y

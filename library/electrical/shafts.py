@@ -70,6 +70,8 @@ class ShaftCoupling(Component):
         t_a = f * t_b / n
         v.flow("a", torque=t_a)
         v.flow("b", torque=-t_b)
+        if not v.outputs_wanted:
+            return
         v.output("torque_a", t_a)
         v.output("torque_b", t_b)
         v.output("mesh_loss", (f - 1.0) * mesh_power)

@@ -103,6 +103,8 @@ class Battery(Component):
         v.residual("energy", v.der("energy") - voltage * current)
         v.flow("pos", I=-current)
         v.flow("neg", I=current)
+        if not v.outputs_wanted:
+            return
         v.output("voltage", voltage)
         v.output("ocv", ocv)
         v.output("power", voltage * current)

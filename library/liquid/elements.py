@@ -78,11 +78,17 @@ class Pipe(Component):
         pa, pb = v.port("a"), v.port("b")
         m = v["m_dot"]
         d, length = v["diameter"], v["length"]
-        area = 0.25 * np.pi * d * d
+        fixed = v.params_fixed  # parameter-only terms, once per group (the same numbers every call)
+        constants = v.group.cache.get("constants") if fixed else None
+        if constants is None:
+            constants = (0.25 * np.pi * d * d, v["roughness"] / d)
+            if fixed:
+                v.group.cache["constants"] = constants
+        area, rel_roughness = constants
         rho = 0.5 * (pa.rho + pb.rho)
         mu = 0.5 * (pa.mu + pb.mu)
         re = np.abs(m) * d / (area * mu)
-        f_re = churchill_f_re(re, v["roughness"] / d)
+        f_re = churchill_f_re(re, rel_roughness)
         dp_friction = f_re * mu * length * m / (2.0 * rho * area * d * d)
         dp_minor = v["k_minor"] * m * np.abs(m) / (2.0 * rho * area * area)
         dp = pa.p - pb.p
@@ -193,9 +199,11 @@ def valve_flow(v, position: np.ndarray) -> None:
 
     Shared by every valve type with the control-valve parameters (actuated-valve)."""
     pin, pout = v.port("in"), v.port("out")
-    x = np.clip(position, 0.0, 1.0)
-    eqp = v["characteristic"] == "equal-percentage"
-    phi = np.where(eqp, v["rangeability"] ** (x - 1.0), x)
+    x = np.minimum(np.maximum(position, 0.0), 1.0)  # np.clip without its Python-level overhead
+    eqp = v.group.cache.get("equal_percentage")
+    if eqp is None:  # a parameter-only mask, once per group
+        eqp = v.group.cache["equal_percentage"] = v["characteristic"] == "equal-percentage"
+    phi = np.where(eqp, v["rangeability"] ** (x - 1.0), x) if eqp.any() else x
     leak = v["leakage"]
     phi = leak + (1.0 - leak) * phi
     rho = 0.5 * (pin.rho + pout.rho)

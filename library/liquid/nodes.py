@@ -72,18 +72,32 @@ class _LiquidNode(Component):
             h_all = v.ctx.y[layout.across_idx["liquid"]["h"]]
             # The properties are a function of (p, h) alone: a finite-difference column that moves no
             # liquid state (about half of a Jacobian's columns, every d/dyd one) reuses the last evaluation's.
+            # The arrays are shared read-only (by the memo, and by partial evaluations built on this one:
+            # hitecc.assembly.partial); every reader takes a gathered copy.
             memo = layout.__dict__.get("_liquid_props_memo")
             if memo is not None and np.array_equal(memo[0], p_all) and np.array_equal(memo[1], h_all):
-                props.update({key: values.copy() for key, values in memo[2].items()})
+                props.update(memo[2])
             else:
                 size = layout.domain_sizes["liquid"]
-                for model, nodes in self.domain_fluids(layout):
-                    for key, values in model.properties(p_all[nodes], h_all[nodes]).items():
-                        props.setdefault(key, np.full(size, np.nan))[nodes] = values
+                fluids = self.domain_fluids(layout)
+                whole = len(fluids) == 1 and np.array_equal(fluids[0][1], np.arange(size))
+                for model, nodes in fluids:
+                    values_of = model.properties(p_all[nodes], h_all[nodes]) if not whole else \
+                        model.properties(p_all, h_all)  # one fluid, nodes in order: no scatter
+                    for key, values in values_of.items():
+                        if whole:
+                            props[key] = values
+                        else:
+                            props.setdefault(key, np.full(size, np.nan))[nodes] = values
                     saturation = getattr(model, "saturation_pressure", None)
                     if saturation is not None:  # for pump NPSH (NaN above the critical temperature)
-                        props.setdefault("p_vap", np.full(size, np.nan))[nodes] = saturation(props["T"][nodes])
-                layout._liquid_props_memo = (p_all, h_all, {key: values.copy() for key, values in props.items()})
+                        if whole:
+                            props["p_vap"] = np.asarray(saturation(props["T"]), dtype=float)
+                        else:
+                            props.setdefault("p_vap", np.full(size, np.nan))[nodes] = saturation(props["T"][nodes])
+                for values in props.values():
+                    values.flags.writeable = False
+                layout._liquid_props_memo = (p_all, h_all, dict(props))
         v.output("T", v.prop("T"))
         v.output("rho", v.prop("rho"))
 

@@ -80,6 +80,46 @@ def similar(t: dict[str, np.ndarray], Q: np.ndarray, s: np.ndarray, k_tail: np.n
     return np.where(middle, inner, tail)
 
 
+def similar_pair(a: dict[str, np.ndarray], b: dict[str, np.ndarray], Q: np.ndarray, s: np.ndarray,
+                 k_tail_a: np.ndarray | float, k_tail_b: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    """`similar` of two tables on the same breakpoints (head and power of one map) at once: the
+    cell search and the Hermite basis are shared; each result equals `similar`'s to the last bit."""
+    x0, x1 = a["x0"], a["x1"]
+    s_pos = np.maximum(s, 0.0)
+    upper = Q >= s_pos * x1
+    lower = ~upper & (Q <= s_pos * x0)
+    middle = ~upper & ~lower
+    q = Q / np.where(middle, s, 1.0)
+    q = np.where(middle, q, x0)
+    # pchip_eval's cell and basis, shared by both tables
+    q = np.minimum(np.maximum(q, x0), x1)
+    xs = a["x"]
+    # flat indices into the (instances, width) tables: np.take is cheaper than 2-D fancy indexing
+    k = np.arange(len(q)) * xs.shape[1] + np.minimum(np.maximum((xs <= q[:, None]).sum(axis=1) - 1, 0), a["n"] - 2)
+    k1 = k + 1
+    fx = xs.ravel()
+    xa, xb = fx.take(k), fx.take(k1)
+    h = xb - xa
+    u = (q - xa) / h
+    u2 = u**2
+    u3 = u**3
+    h00, h10, h01, h11 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u, -2 * u3 + 3 * u2, u3 - u2
+    ss = s * s
+    x_end = np.where(upper, x1, x0)
+    x = Q - s * x_end
+    out = []
+    for t, k_tail in ((a, k_tail_a), (b, k_tail_b)):
+        y, d = t["y"].ravel(), t["d"].ravel()
+        ya, yb = y.take(k), y.take(k1)
+        da, db = d.take(k) * h, d.take(k1) * h
+        inner = ss * (ya * h00 + da * h10 + yb * h01 + db * h11)
+        y_end = np.where(upper, t["y1"], t["y0"])
+        d_end = np.where(upper, t["d1"], t["d0"])
+        tail = ss * y_end + s * d_end * x - k_tail * x * np.abs(x)
+        out.append(np.where(middle, inner, tail))
+    return out[0], out[1]
+
+
 class PumpMap:
     """The head and shaft-power tables of a group of map pumps (built once per group)."""
 
@@ -100,6 +140,10 @@ class PumpMap:
     def power_coefficient(self, Q, s):
         """s^2 pi_ref(Q / s) [m^5/s^3]: times rho / omega_ref the torque, times rho s the shaft power."""
         return similar(self.power, Q, s, 0.0)
+
+    def head_and_power(self, Q, s):
+        """(head_at(Q, s), power_coefficient(Q, s)) with one shared table lookup."""
+        return similar_pair(self.head, self.power, Q, s, self.k_tail, 0.0)
 
 
 def shaft_power_points(q: np.ndarray, head: np.ndarray, eta: np.ndarray) -> np.ndarray:

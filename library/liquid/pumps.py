@@ -95,14 +95,15 @@ class MapPump(Component):
         rho = pin.rho
         q = m / rho
         s = omega / v["reference_speed"]
-        head = pump.head_at(q, s)
+        head, coeff = pump.head_and_power(q, s)
         dp = pout.p - pin.p
         v.residual("head", dp - rho * G0 * head)
-        coeff = pump.power_coefficient(q, s)
         torque = rho * coeff / v["reference_speed"]
         power = rho * s * coeff
         v.flow("shaft", torque=torque)
         self.transport_with_work(v, m, power)
+        if not v.outputs_wanted:
+            return
         v.output("head", head)
         v.output("volume_flow", q)
         v.output("dp", dp)

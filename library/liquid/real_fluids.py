@@ -178,6 +178,11 @@ class _PatchGrid:
         self.coeff = np.ascontiguousarray(coeff.transpose(0, 1, 3, 4, 2).reshape(cx, cu, 16, nq))
         self.h_coeff = np.ascontiguousarray(coeff[:, :, H])
         self.h_left = np.ascontiguousarray(coeff[:, :, H, :, 0].transpose(0, 2, 1))
+        # the same arrays with the cell axes flattened: a gather by flat cell index (np.take) is
+        # cheaper than indexing two axes
+        self._cu = cu
+        self._coeff_flat = self.coeff.reshape(cx * cu, 16, nq)
+        self._h_coeff_flat = self.h_coeff.reshape(cx * cu, 4, 4)
 
     def x_basis(self, x):
         """(cell index, (n, 2, 4) basis): row 0 gives values, row 1 d/dx, for sum_m row[m] c[m, k]."""
@@ -192,14 +197,14 @@ class _PatchGrid:
     def h_cubic(self, xb, j):
         """Coefficients b[n, k] of the cubic h(s) on u-cell j at each point's x."""
         i, basis = xb
-        return (basis[:, :1] @ self.h_coeff[i, j])[:, 0]
+        return (basis[:, :1] @ self._h_coeff_flat.take(i * self._cu + j, axis=0))[:, 0]
 
     def evaluate(self, xb, j, s):
         """f, f_x, f_u (each (quantities, n)) on u-cells j at local coordinates s."""
         i, basis = xb
         ub = _basis(s, self.hu[j])
         products = (basis[:, [0, 1, 0], :, None] * ub[:, [0, 0, 1], None, :]).reshape(len(i), 3, 16)
-        m = products @ self.coeff[i, j]  # (n, 3, quantities)
+        m = products @ self._coeff_flat.take(i * self._cu + j, axis=0)  # (n, 3, quantities)
         return m[:, 0].T, m[:, 1].T, m[:, 2].T
 
     def u_cell(self, u, lo, hi):
@@ -251,14 +256,26 @@ class _Cubic1D:
     def __call__(self, x):
         """(y, dy/dx) at x."""
         x = np.asarray(x, dtype=float)
-        xc = np.clip(x, self.x[0], self.x[-1])
-        i = np.clip(np.searchsorted(self.x, xc, side="right") - 1, 0, len(self.x) - 2)
+        xc = np.minimum(np.maximum(x, self.x[0]), self.x[-1])  # np.clip without its overhead
+        i = np.minimum(np.maximum(np.searchsorted(self.x, xc, side="right") - 1, 0), len(self.x) - 2)
         d = xc - self.x[i]
         c = self.c[:, i]
         y = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
         dy = (3 * c[0] * d + 2 * c[1]) * d + c[2]
         dy = np.where(x < self.x[0], self.d0, np.where(x > self.x[-1], self.d1, dy))
         return y + dy * (x - xc), dy
+
+    def value(self, x):
+        """y at x (the first of `__call__`'s results, without computing the slope where it is not needed)."""
+        x = np.asarray(x, dtype=float)
+        lo, hi = self.x[0], self.x[-1]
+        if not (np.all(x >= lo) and np.all(x <= hi)):  # outside (or NaN): the linear extension
+            return self(x)[0]
+        i = np.minimum(np.maximum(np.searchsorted(self.x, x, side="right") - 1, 0), len(self.x) - 2)
+        d = x - self.x[i]
+        c = self.c[:, i]
+        y = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
+        return y  # = __call__'s y + dy (x - xc), x = xc inside: the same numbers
 
 
 # ---------------------------------------------------------------------------------------------
@@ -474,7 +491,16 @@ class TabulatedFluid:
 
         At each point's x, h is a piecewise cubic in u: the cell is found from the cell-edge values,
         then Newton runs on that cell's cubic (bracketed fallback; beyond the grid the extension is
-        linear and solved in one step)."""
+        linear and solved in one step). The last call's result is kept: the state checks at an output
+        time (`out_of_range`, `boiling`) ask about the states whose properties were just computed."""
+        last = self.__dict__.get("_last_solve")
+        if last is not None and np.array_equal(last[0], x) and np.array_equal(last[1], h):
+            return last[2]
+        result = self._solve_new(x, h)
+        self._last_solve = (np.array(x, copy=True), np.array(h, copy=True), result)
+        return result
+
+    def _solve_new(self, x, h):
         xb = self._grid.x_basis(x)
         left = self._grid.h_edges(xb)  # (n, cells)
         nl = self._nl
@@ -493,10 +519,16 @@ class TabulatedFluid:
                      np.where(s < 0.0, (h - h0) / c1, 1.0 + (h - h1) / (c1 + 2 * c2 + 3 * c3)))
         if not np.all(inside | (j == 0) | (j == self._nu - 1) | band):  # pragma: no cover - table bug
             raise DomainError(f"{self.name}: enthalpy not monotonic in the table")
+        c3_3, c2_2 = 3 * c3, 2 * c2  # (3 c3) s as in `3 * c3 * s`: the same numbers, computed once
+        all_inside = bool(np.all(inside))  # the usual case: no masking needed (the same arithmetic)
         for _ in range(8):  # plain Newton, clipped to the cell: converges in 2-4 steps on these cubics
             r = ((c3 * s + c2) * s + c1) * s + c0 - h
-            step = np.where(inside, r / ((3 * c3 * s + 2 * c2) * s + c1), 0.0)
-            s = np.where(inside, np.minimum(np.maximum(s - step, 0.0), 1.0), s)
+            if all_inside:
+                step = r / ((c3_3 * s + c2_2) * s + c1)
+                s = np.minimum(np.maximum(s - step, 0.0), 1.0)
+            else:
+                step = np.where(inside, r / ((c3_3 * s + c2_2) * s + c1), 0.0)
+                s = np.where(inside, np.minimum(np.maximum(s - step, 0.0), 1.0), s)
             if np.max(np.abs(step)) <= 1e-9:  # quadratic convergence: s is now exact to rounding
                 break
         else:
@@ -577,7 +609,7 @@ class TabulatedFluid:
         """Vapour pressure p_sat(T) [Pa] (tabulated); NaN above the critical temperature, where
         there is none (so a check `p < p_sat(T)` is False for supercritical fluid)."""
         T = np.asarray(T, dtype=float)
-        p = np.exp(self._ln_p_vp(np.minimum(T, self.T_critical))[0])
+        p = np.exp(self._ln_p_vp.value(np.minimum(T, self.T_critical)))
         return np.where(T <= self.T_critical, p, np.nan)
 
     def boiling(self, p, h):
@@ -585,8 +617,13 @@ class TabulatedFluid:
         is boiling there. (A superheated vapour, hydrogen heated above T_c and throttled, say, is a
         single-phase state and is not flagged.)"""
         shape, (p, h) = self._flat(p, h)
-        xb = self._grid.x_basis(self._x(p))
-        h_l, h_v = self._h_saturated_liquid(xb), self._grid.h_edges(xb)[:, self._nl]
+        x = self._x(p)
+        last = self.__dict__.get("_last_solve")
+        if last is not None and np.array_equal(last[0], x) and np.array_equal(last[1], h):
+            h_l, h_v = last[2][5], last[2][6]  # the same numbers as below, from `_solve` at this state
+        else:
+            xb = self._grid.x_basis(x)
+            h_l, h_v = self._h_saturated_liquid(xb), self._grid.h_edges(xb)[:, self._nl]
         return ((p < self.p_critical) & (h >= h_l) & (h <= h_v)).reshape(shape)
 
     def out_of_range(self, p, h):

@@ -69,7 +69,7 @@ class ActuatedValve(ControlValve):
 
 def smooth_step(s: np.ndarray) -> np.ndarray:
     """0 below s = 0, 1 above s = 1, 3 s^2 - 2 s^3 between: C1 (zero slope at both ends)."""
-    s = np.clip(s, 0.0, 1.0)
+    s = np.minimum(np.maximum(s, 0.0), 1.0)  # np.clip without its Python-level overhead
     return s * s * (3.0 - 2.0 * s)
 
 

@@ -41,7 +41,7 @@ def dittus_boelter(re: np.ndarray, pr: np.ndarray) -> np.ndarray:
 
 def transition_weight(re: np.ndarray) -> np.ndarray:
     """0 below RE_LAMINAR, 1 above RE_TURBULENT, smoothstep 3s^2 - 2s^3 between (C1)."""
-    s = np.clip((re - RE_LAMINAR) / (RE_TURBULENT - RE_LAMINAR), 0.0, 1.0)
+    s = np.minimum(np.maximum((re - RE_LAMINAR) / (RE_TURBULENT - RE_LAMINAR), 0.0), 1.0)  # np.clip, less overhead
     return s * s * (3.0 - 2.0 * s)
 
 
@@ -51,5 +51,10 @@ def nusselt(re: np.ndarray, pr: np.ndarray, use_dittus_boelter: np.ndarray | boo
     pr = np.asarray(pr, dtype=float)
     w = transition_weight(re)
     re_t = np.maximum(re, RE_LAMINAR)  # the turbulent laws are only weighted in above 2300
-    turbulent = np.where(use_dittus_boelter, dittus_boelter(re_t, pr), gnielinski(re_t, pr))
+    if not np.any(use_dittus_boelter):  # the usual case: only Gnielinski's law is needed
+        turbulent = gnielinski(re_t, pr)
+    elif np.all(use_dittus_boelter):
+        turbulent = dittus_boelter(re_t, pr)
+    else:
+        turbulent = np.where(use_dittus_boelter, dittus_boelter(re_t, pr), gnielinski(re_t, pr))
     return (1.0 - w) * NU_LAMINAR + w * turbulent

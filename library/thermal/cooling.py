@@ -82,21 +82,33 @@ class CoolingSegment(Component):
     outputs = {"heat": Output("W", 1e4), "htc": Output("W/(m^2*K)", 1e3), "Re": Output("1", 1e4),
                "dp": Output("Pa", 1e5), "cold_face_T": Output("K", 500.0), "heat_flux": Output("W/m^2", 1e5)}
 
+    @staticmethod
+    def _constants(v) -> tuple:
+        """The parameter-only terms, computed once per group (the same numbers every evaluation) unless
+        a design point varies one of the parameters."""
+        fixed = v.params_fixed
+        cached = v.group.cache.get("constants") if fixed else None
+        if cached is None:
+            area, heated_area = channel_geometry(v)
+            cached = (v["diameter"], area, heated_area, v["correlation"] == "dittus-boelter",
+                      v["wall_thickness"] / (2.0 * v["wall_conductivity"]), EPS_FLOW * v["m_nominal"],
+                      v["roughness"] / v["diameter"], v["length"], v["k_minor"])
+            if fixed:
+                v.group.cache["constants"] = cached
+        return cached
+
     def evaluate(self, v) -> None:
         pin, pout, wall = v.port("in"), v.port("out"), v.port("wall")
         m = v["m_dot"]
-        d = v["diameter"]
-        area, heated_area = channel_geometry(v)
+        d, area, heated_area, dittus, wall_resistance, m_eps, rel_roughness, length, k_minor = self._constants(v)
         rho = 0.5 * (pin.rho + pout.rho)
         mu = 0.5 * (pin.mu + pout.mu)
         cp = 0.5 * (pin.cp + pout.cp)
         k = 0.5 * (pin.k + pout.k)
         re = np.abs(m) * d / (area * mu)
-        nu = nusselt(re, cp * mu / k, v["correlation"] == "dittus-boelter")
+        nu = nusselt(re, cp * mu / k, dittus)
         htc = nu * k / d
-        wall_resistance = v["wall_thickness"] / (2.0 * v["wall_conductivity"])
         ua = heated_area / (1.0 / htc + wall_resistance)
-        m_eps = EPS_FLOW * v["m_nominal"]
         forward = 0.5 * (1.0 + m / np.sqrt(m * m + m_eps * m_eps))
         t_up = forward * pin.T + (1.0 - forward) * pout.T
         heat = segment_heat(m, cp, ua, wall.T, t_up, m_eps)
@@ -105,9 +117,9 @@ class CoolingSegment(Component):
         v.flow("out", m_dot=-m, H_dot=-(h_in + heat))
         v.flow("wall", Q_dot=heat)
 
-        f_re = churchill_f_re(re, v["roughness"] / d)
-        dp_friction = f_re * mu * v["length"] * m / (2.0 * rho * area * d * d)
-        dp_minor = v["k_minor"] * m * np.abs(m) / (2.0 * rho * area * area)
+        f_re = churchill_f_re(re, rel_roughness)
+        dp_friction = f_re * mu * length * m / (2.0 * rho * area * d * d)
+        dp_minor = k_minor * m * np.abs(m) / (2.0 * rho * area * area)
         mass_flux = m / area
         dp_acceleration = mass_flux * mass_flux * (1.0 / pout.rho - 1.0 / pin.rho)
         dp = pin.p - pout.p
