@@ -48,6 +48,9 @@ LIBRARY_MODULES = (
     "hitecc.library.engine.metering",
     "hitecc.library.engine.nozzle",
     "hitecc.library.engine.flight",
+    "hitecc.library.engine.afterburner",
+    "hitecc.library.engine.splitter",
+    "hitecc.library.engine.mixer",
 )
 
 
