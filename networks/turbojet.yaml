@@ -90,6 +90,11 @@ controls:
              actuates: elements.ab1_metering.flow}
   ab2_fuel: {type: product, u1: {from: controls.ab2_schedule.y}, u2: {from: controls.pt5_ratio.y},
              actuates: elements.ab2_metering.flow}
+  # performance: net thrust, total fuel flow, TSFC and specific thrust
+  performance: {type: engine-performance, thrust_gross: {from: elements.nozzle.thrust_gross},
+                ram_drag: {from: elements.inlet.ram_drag}, air_flow: {from: elements.inlet.m_dot},
+                fuel1: {from: elements.burner.w_fuel}, fuel2: {from: elements.ab1.w_fuel},
+                fuel3: {from: elements.ab2.w_fuel}, init: {net_thrust: 3000 N, fuel_flow: 0.15 kg/s}}
 
 design:
   # the design point (Mach 2.5 at PLA 100): the turbine map's scalars, the nozzle throat area and the

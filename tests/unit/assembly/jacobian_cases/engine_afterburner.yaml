@@ -19,3 +19,7 @@ elements:
   nozzle: {type: cd-nozzle, ports: {a: plenum, b: ambient}, throat_area: 0.04 m^2, exit_area: 0.08 m^2}
   valve1: {type: fuel-metering, ports: {in: tank, out: ring1}, flow: 0.12 kg/s, w_nominal: 0.15 kg/s}
   valve2: {type: fuel-metering, ports: {in: tank, out: ring2}, flow: 0.1 kg/s, w_nominal: 0.15 kg/s}
+controls:
+  performance: {type: engine-performance, thrust_gross: {from: elements.nozzle.thrust_gross},
+                air_flow: {from: elements.stage1.m_dot}, fuel1: {from: elements.stage1.w_fuel},
+                fuel2: {from: elements.stage2.w_fuel}, init: {net_thrust: 9000 N, fuel_flow: 0.2 kg/s}}
