@@ -1,6 +1,9 @@
-# DRAFT (issue 6, not yet a network): the two-spool mixed turbofan. It loads and its off-design trim at the
-# design conditions converges (on the 1700 K limiter), but the design-point solve from there diverges. Move it
-# to networks/ once it trims; networks/*.yaml are all run by the tests.
+# DRAFT (issue 6, not yet a network): the two-spool mixed turbofan. It loads, and its off-design trim at the
+# design conditions converges (PLA 70: at PLA 100 the speed demand is out of reach and the 1700 K limiter
+# takes the fuel, which makes the Tt4 design target singular), but the design-point solve from there fails
+# even with continuation on the targets (10 % of the way: line search). Suspects: the target set (fan R-line
+# by the LPT flow scalar, Tt4 by the throat, BPR by the mixer's bypass area) is nearly dependent, or the
+# file's first guesses are too far. Move it to networks/ once it trims; networks/*.yaml are run by the tests.
 format-version: 1
 name: turbofan_mixed
 description: >-
@@ -84,7 +87,7 @@ controls:
 design:
   # the fan and the compressor on the axi5 design point (R-line 2, corrected speed 1), both turbines on
   # the hpt1269 design point (pr_map 6, corrected speed 1), bypass ratio 0.5, 1600 K at the turbine inlet
-  conditions: {pla: 100}
+  conditions: {pla: 70}
   vary: [elements.fan.design_Tt, elements.hpc.design_Tt, elements.hpt.design_Tt, elements.lpt.design_Tt,
          elements.hpt.design_flow, elements.hpt.design_PR, elements.lpt.design_flow, elements.lpt.design_PR,
          elements.mixer.bypass_area, controls.throat_area.gain]
