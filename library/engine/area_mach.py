@@ -4,11 +4,14 @@ The states of an isentropic expansion from totals (Tt, pt) at fuel-air ratio far
 by their static temperature T, which makes every quantity explicit (no inner iteration):
 
     V^2 = 2 (h(Tt) - h(T))                          energy
-    ln p = ln pt + (s(T, pt) - s(Tt, pt)) / R       s(T, p) = s(Tt, pt), frozen R
+    ln p = ln pt + (s(T, P_REF) - s(Tt, P_REF)) / R  s(T, p) = s(Tt, pt), frozen R (P_REF = 1 bar)
     rho V = p V / (R T),   M = V / sqrt(gamma(T) R T)
 
 (the same relations as hitecc.library.gas.thermo.flow, so states agree with gas.static_from_total
-to round-off). The mass flux rho V has its maximum at M = 1 (d ln(rho V) = (1 - M^2) d ln V; for a
+to round-off). Every state is pt times a function of (T; Tt, far), so the sonic state, which costs
+an inversion, is memoised per (Tt, far) (library/gas/thermo/memo.py): a Jacobian column that moves
+only pt reuses it. h(Tt) - h(T) comes from gas.h_drop, free of the cancellation near Tt (low Mach).
+The mass flux rho V has its maximum at M = 1 (d ln(rho V) = (1 - M^2) d ln V; for a
 thermally perfect gas the isentropic sound speed is sqrt(gamma(T) R T)), where
 
     d ln(rho V) / d ln T = cp/R - 1 - cp T / V^2     (zero at V^2 = gamma R T since R/cp = (gamma-1)/gamma).
@@ -36,6 +39,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hitecc.errors import InputError
+from hitecc.library.gas.thermo.memo import Memo, key_of
 
 from .roots import bracketed_newton
 
@@ -77,49 +81,105 @@ class IsentropicState(NamedTuple):
     dln_flux: np.ndarray
 
 
+P_REF = 1.0e5  # Pa: the pressure of the pt-free entropy s(T, P_REF) the states are measured from
+_sonic_memo = Memo(64)
+_area_memo = Memo(64)  # static T at an area ratio, per (Tt, far, A/A*, branch)
+
+
+def _pt_free(gas, Tt, far):
+    """(ht, s_ref, R, T_sonic, dlnp_sonic, w_sonic, gamma_sonic) of the totals (Tt, far): everything of
+    the isentrope that does not depend on pt (a frozen gas), memoised on the exact bytes of Tt and far.
+
+    s_ref = s(Tt, P_REF); the sonic state has ln p* - ln pt = dlnp_sonic and ln (rho V)* - ln pt =
+    w_sonic (Isentrope.at's pt-free parts), so a finite-difference column that moves only pt (or
+    nothing the isentrope reads) reuses the static-temperature inversion. Identical inputs give the
+    identical numbers, whether memoised or not.
+    """
+    key = (gas, key_of(Tt), key_of(far))
+    found = _sonic_memo.get(key)
+    if found is None:
+        ht, cp_t, s_ref, _ = gas.hcsg(Tt, far)
+        R = gas.R(Tt, far)
+        T_sonic = _f(gas.static_T(Tt, 1.0, far, totals=(ht, cp_t)))
+        if T_sonic.shape != Tt.shape:
+            T_sonic = np.broadcast_to(T_sonic, Tt.shape)
+        h, _, s, g = gas.hcsg(T_sonic, far)
+        dlnp, w, _ = _pt_free_state(s_ref, R, T_sonic, s, ht - h)  # V*^2 = gamma R T*: no cancellation
+        found = tuple(np.asarray(x, dtype=float) for x in (ht, s_ref, R, T_sonic, dlnp, w, g))
+        for x in found:
+            if x.flags.writeable:
+                x.flags.writeable = False  # shared by every Isentrope of these totals
+        if Tt.size <= 256:
+            _sonic_memo.put(key, found)
+    return found
+
+
+def _pt_free_state(s_ref, R, T, s, h_drop):
+    """(ln p - ln pt, ln(rho V) - ln pt, V^2) at static T from s(T, P_REF) and h(Tt) - h(T)."""
+    V2 = np.maximum(2.0 * h_drop, 0.0)
+    dlnp = (s - s_ref) / R
+    with np.errstate(divide="ignore"):
+        w = dlnp - np.log(R * T) + 0.5 * np.log(V2)
+    return dlnp, w, V2
+
+
 class Isentrope:
     """The isentropic expansion from totals (Tt, pt, far), states parametrised by static T.
 
     Tt and pt broadcast together; far is a scalar or an array of that shape. T_sonic, p_sonic,
-    flux_sonic (= gas.mass_flux(Tt, pt, 1, far)) are computed once.
+    flux_sonic (= gas.mass_flux(Tt, pt, 1, far)) are computed once. Every state is pt times a
+    function of (T; Tt, far): ln p = ln pt + (s(T, P_REF) - s(Tt, P_REF))/R, so the sonic state is
+    memoised per (Tt, far) (_pt_free).
     """
 
     def __init__(self, gas, Tt, pt, far=0.0):
         check_frozen(gas)
         self.gas = gas
-        self.Tt, self.pt = np.broadcast_arrays(_f(Tt), _f(pt))
-        self.far = far if np.ndim(far) == 0 else np.broadcast_to(_f(far), self.Tt.shape)
-        self.ht = gas.h(self.Tt, self.far)
-        self.st = gas.s(self.Tt, self.pt, self.far)
-        self.R = gas.R(self.Tt, self.far)
-        T_sonic, _ = gas.static_from_total(self.Tt, self.pt, 1.0, self.far)
-        self.T_sonic = np.broadcast_to(_f(T_sonic), self.Tt.shape)
-        sonic = self.at(self.T_sonic)
-        self.p_sonic, self.ln_flux_sonic = sonic.p, sonic.ln_flux
-        self.gamma_sonic = gas.gamma(self.T_sonic, self.far)
+        Tt, pt = _f(Tt), _f(pt)
+        if Tt.shape != pt.shape:
+            Tt, pt = np.broadcast_arrays(Tt, pt)
+        self.Tt, self.pt = Tt, pt
+        if np.ndim(far) != 0:
+            far = _f(far)
+            if far.shape != Tt.shape:
+                far = np.broadcast_to(far, Tt.shape)
+        self.far = far
+        self.ht, self.s_ref, self.R, self.T_sonic, dlnp, self._w_sonic, self.gamma_sonic = _pt_free(gas, Tt, self.far)
+        w = self._w_sonic
+        self.ln_pt = np.log(pt)
+        self.p_sonic = np.exp(self.ln_pt + dlnp)
+        self.ln_flux_sonic = self.ln_pt + w
+
+    @property
+    def st(self):
+        """s(Tt, pt)."""
+        return self.gas.s(self.Tt, self.pt, self.far)
 
     @property
     def flux_sonic(self):
         return np.exp(self.ln_flux_sonic)
 
     def at(self, T) -> IsentropicState:
-        """The state at static temperature T (< Tt; T = Tt is the stagnation state)."""
-        gas, far = self.gas, self.far
+        """The state at static temperature T (< Tt; T = Tt is the stagnation state); one property call
+        gas.hcsg (h, cp, s(T, P_REF), gamma) and gas.h_drop."""
         T = _f(T)
-        cp = gas.cp(T, far)
-        V2 = np.maximum(2.0 * (self.ht - gas.h(T, far)), 0.0)
-        ln_p = np.log(self.pt) + (gas.s(T, self.pt, far) - self.st) / self.R
+        _, cp, s, gamma = self.gas.hcsg(T, self.far)
+        R = self.R
+        dlnp, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.gas.h_drop(T, self.Tt, self.far))
         V = np.sqrt(V2)
-        mach = V / np.sqrt(gas.gamma(T, far) * self.R * T)
+        mach = V / np.sqrt(gamma * R * T)
         with np.errstate(divide="ignore"):
-            ln_flux = ln_p - np.log(self.R * T) + 0.5 * np.log(V2)
-            dln_flux = cp / self.R - 1.0 - cp * T / V2
-        return IsentropicState(T, np.exp(ln_p), V, mach, ln_flux, dln_flux)
+            dln_flux = cp / R - 1.0 - cp * T / V2
+        return IsentropicState(T, np.exp(self.ln_pt + dlnp), V, mach, self.ln_pt + w, dln_flux)
 
     def at_pressure(self, p) -> IsentropicState:
-        """The state at static pressure p (<= pt)."""
-        p = np.minimum(_f(p), self.pt)
-        return self.at(self.gas.T_from_s(self.st, p, self.far, T_guess=self.Tt * (p / self.pt) ** 0.25))
+        """The state at static pressure p (<= pt): s(T, P_REF) = s(Tt, P_REF) + R ln(p/pt); guess the
+        perfect gas at gamma(T*), T = Tt (p/pt)^((gamma-1)/gamma)."""
+        ratio = np.minimum(_f(p) / self.pt, 1.0)
+        g = self.gamma_sonic
+        T = self.gas.T_from_s(self.s_ref + self.R * np.log(ratio), P_REF, self.far,
+                              T_guess=self.Tt * ratio ** ((g - 1.0) / g))
+        return self.at(T)
 
     def _guess(self, area_ratio, u_target, branch):
         """ln T of the perfect gas at gamma(T*): near sonic from the slope of u, else by fixed-point
@@ -138,12 +198,26 @@ class Isentrope:
         return np.log(np.where(ar < 1.1, near_sonic, far_from_sonic))
 
     def at_area_ratio(self, area_ratio, branch: str) -> IsentropicState:
-        """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic")."""
+        """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic").
+
+        The root T depends on (Tt, far, area_ratio, branch) only (the residual uses the pt-free
+        ln(rho V) - ln pt), so it is memoised on their exact bytes like the sonic state.
+        """
         check_branch(branch)
         area_ratio = np.broadcast_to(_f(area_ratio), self.Tt.shape)
         if np.any(~(area_ratio >= 1.0 - 1e-12)):
             raise InputError(f"area ratio A/A* = {np.min(area_ratio):.6g} is below 1 (no isentropic state)",
                              allowed="A/A* >= 1")
+        key = (self.gas, key_of(self.Tt), key_of(self.far), key_of(area_ratio), branch)
+        T = _area_memo.get(key)
+        if T is None:
+            T = np.asarray(self._solve_area_ratio(area_ratio, branch))
+            T.flags.writeable = False
+            if T.size <= 256:
+                _area_memo.put(key, T)
+        return self.at(T)
+
+    def _solve_area_ratio(self, area_ratio, branch: str) -> np.ndarray:
         sign = 1.0 if branch == SUBSONIC else -1.0
         u_target = sign * np.sqrt(np.log(np.maximum(area_ratio, 1.0)))
         x_sonic = np.log(self.T_sonic)
@@ -153,17 +227,20 @@ class Isentrope:
         else:
             lo, hi = np.log(np.maximum(T_MIN_OVER_SONIC * self.T_sonic, T_FLOOR)), x_sonic
 
+        gas, far, R = self.gas, self.far, self.R
+
         def residual(x):
-            state = self.at(np.exp(x))
-            deficit = np.maximum(self.ln_flux_sonic - state.ln_flux, 0.0)
+            T = np.exp(x)
+            _, cp, s, _ = gas.hcsg(T, far)
+            _, w, V2 = _pt_free_state(self.s_ref, R, T, s, gas.h_drop(T, self.Tt, far))
+            deficit = np.maximum(self._w_sonic - w, 0.0)
             u = np.sign(x - x_sonic) * np.sqrt(deficit)
             with np.errstate(divide="ignore", invalid="ignore"):
-                slope = -state.dln_flux / (2.0 * u)
+                slope = -(cp / R - 1.0 - cp * T / V2) / (2.0 * u)
             return u - u_target, slope
 
         x = bracketed_newton(residual, x0, lo, hi, what=f"{branch} Mach number at A/A*")
-        x = np.where(u_target == 0.0, x_sonic, x)
-        return self.at(np.exp(x))
+        return np.exp(np.where(u_target == 0.0, x_sonic, x))
 
 
 def area_ratio_mach(gas, Tt, pt, area_ratio, far=0.0, branch: str = SUBSONIC):

@@ -78,27 +78,25 @@ def gaspath_properties(ctx) -> dict[str, np.ndarray]:
     layout = ctx.layout
     idx = layout.across_idx["gaspath"]
     Pt, Tt, far = ctx.y[idx["Pt"]], ctx.y[idx["Tt"]], ctx.y[idx["far"]]
+    key = Tt.tobytes() + far.tobytes() + Pt.tobytes()
     memo = layout.__dict__.get("_gaspath_props_memo")
-    if memo is not None and np.array_equal(memo[0], Tt) and np.array_equal(memo[1], far) and \
-            np.array_equal(memo[2], Pt):
-        props.update({k: v.copy() for k, v in memo[3].items()})
+    if memo is not None and memo[0] == key:
+        props.update({k: v.copy() for k, v in memo[1].items()})
         return props
     model = network_gas(layout)
     size = layout.domain_sizes["gaspath"]
     out = {k: np.full(size, np.nan) for k in ("h", "cp", "R")}
     # a NaN or negative iterate is clipped for the property call only (Newton's line search rejects it)
-    far_c = np.clip(far, 0.0, None)
-    Tt_c = np.clip(Tt, 50.0, 6000.0)
+    far_c = np.maximum(far, 0.0)
+    Tt_c = np.minimum(np.maximum(Tt, 50.0), 6000.0)
     for name, nodes in domain_sections(layout):
         gas = model.section(name)
         p = Pt[nodes] if model.needs_pressure else None
-        out["h"][nodes] = gas.h(Tt_c[nodes], far_c[nodes], p)
-        out["cp"][nodes] = gas.cp(Tt_c[nodes], far_c[nodes], p)
-        out["R"][nodes] = gas.R(Tt_c[nodes], far_c[nodes], p)
+        out["h"][nodes], out["cp"][nodes], out["R"][nodes] = gas.h_cp_R(Tt_c[nodes], far_c[nodes], p)
     out["gamma"] = out["cp"] / (out["cp"] - out["R"])
     out["x"] = far / (1.0 + far)
     props.update(out)
-    layout._gaspath_props_memo = (Tt.copy(), far.copy(), Pt.copy(), {k: v.copy() for k, v in out.items()})
+    layout._gaspath_props_memo = (key, {k: v.copy() for k, v in out.items()})
     return props
 
 
@@ -117,7 +115,8 @@ def by_section(v, port: str, fn, n: int, *arrays) -> np.ndarray:
     """fn(gas, *arrays[sel]) evaluated per section of `port`'s node and gathered into one array."""
     groups = port_gas(v, port)
     if len(groups) == 1:
-        return np.asarray(fn(groups[0][0], *arrays), dtype=float) * np.ones(n)
+        value = np.asarray(fn(groups[0][0], *arrays), dtype=float)
+        return value.copy() if value.shape == (n,) else value * np.ones(n)
     out = np.empty(n)
     for gas, sel in groups:
         out[sel] = fn(gas, *(np.broadcast_to(a, (n,))[sel] for a in arrays))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hitecc.library.engine.area_mach import Isentrope
+from hitecc.library.engine.area_mach import SUPERSONIC, Isentrope
 from hitecc.library.engine.gas import port_gas
-from hitecc.library.engine.nozzle_flow import REGIME_NAMES, nozzle_operation
+from hitecc.library.engine.nozzle_flow import REGIME_NAMES, UNDER_EXPANDED, _check_inputs, nozzle_operation
 from hitecc.library.engine.transport import FLOW_EPS, pass_through
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Output, Param, Port, Unknown
@@ -20,16 +20,20 @@ def choke_blend(r: np.ndarray, band) -> np.ndarray:
     exact outside the band (so a choked or an unchoked nozzle away from choking is not approximated).
     band = 0 gives min(r, 1): a convergent nozzle, whose flow is already C1 through choking."""
     band = np.asarray(band, dtype=float)
-    safe = np.where(band > 0.0, band, 1.0)
+    blend = band > 0.0
+    if blend.all():  # the usual case (A9 > A8): the same numbers without the band = 0 branch
+        x = r - 1.0 + band
+        return np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, r - x * x / (4.0 * band)))
+    safe = np.where(blend, band, 1.0)
     mid = r - (r - 1.0 + band) ** 2 / (4.0 * safe)
     blended = np.where(r <= 1.0 - band, r, np.where(r >= 1.0 + band, 1.0, mid))
-    return np.where(band > 0.0, blended, np.minimum(r, 1.0))
+    return np.where(blend, blended, np.minimum(r, 1.0))
 
 
 def choke_band(A8, A9) -> np.ndarray:
     """Half-width of the blend: CHOKE_BAND, narrowed to half the area excess (A9/A8 - 1)/2 so that the
     unchoked flow ratio, which saturates at A9/A8 >= 1 + 2 band, always reaches the choked branch."""
-    return np.clip(0.5 * (A9 / A8 - 1.0), 0.0, CHOKE_BAND)
+    return np.minimum(np.maximum(0.5 * (A9 / A8 - 1.0), 0.0), CHOKE_BAND)
 
 
 def ideal_exit(gas, Pt, Tt, far, m, p0) -> dict:
@@ -46,12 +50,46 @@ def ideal_exit(gas, Pt, Tt, far, m, p0) -> dict:
 
 def nozzle_flows(gas, Pt, Tt, far, A8, A9, p0) -> tuple[np.ndarray, np.ndarray]:
     """(m_unchoked, m_choked): A9 (rho V) of the subsonic isentropic exit at p0 (the sonic flux once
-    p0 falls below the sonic pressure: non-decreasing in Pt/p0), and A8 (rho V)*."""
+    p0 falls below the sonic pressure: non-decreasing in Pt/p0), and A8 (rho V)*.
+
+    Where p0 <= p* the unchoked flux is the sonic flux itself (no inversion at p* = the sonic state);
+    the sonic state depends on (Tt, far) only and is memoised (area_mach.Isentrope), so a choked
+    nozzle whose Tt and far have not moved costs no inversion at all.
+    """
     flow = Isentrope(gas, Tt, Pt, far)
-    p_exit = np.clip(p0, flow.p_sonic, Pt)
+    ln_flux_sonic = flow.ln_flux_sonic
+    choked = p0 <= flow.p_sonic
+    if choked.all():
+        ln_flux = ln_flux_sonic
+    else:
+        p_exit = np.minimum(np.maximum(p0, flow.p_sonic), Pt)
+        ln_flux = np.where(choked, ln_flux_sonic, flow.at_pressure(p_exit).ln_flux)
     with np.errstate(divide="ignore"):
-        flux = np.where(p0 < Pt, np.exp(flow.at_pressure(p_exit).ln_flux), 0.0)
-    return A9 * flux, A8 * flow.flux_sonic
+        flux = np.where(p0 < Pt, np.exp(ln_flux), 0.0)
+    return A9 * flux, A8 * np.exp(ln_flux_sonic)
+
+
+UNDER_EXPANDED_OUTPUTS = frozenset({"regime", "thrust_gross", "V_exit", "p_exit", "mach_exit", "mach_throat", "npr",
+                                    "shock_area_ratio", "exit_area_ideal", "design_margin"})
+
+
+def under_expanded(gas, Pt, Tt, far, A8, A9, p0) -> dict | None:
+    """The outputs UNDER_EXPANDED_OUTPUTS of nozzle_operation when every point is under-expanded
+    (regime 3: NPR = Pt/p0 above npr_design = Pt/p9 of the supersonic exit), the same numbers
+    without the subsonic exit state and the exit-plane shock that only the other regimes need; None
+    if some point is not under-expanded. (npr_design >= npr_shock_at_exit >= npr_choke, so
+    NPR > npr_design is regime 3.) For a block that reads, say, the gross thrust in every evaluation."""
+    _check_inputs(Pt, Tt, A8, A9, p0)
+    flow = Isentrope(gas, Tt, Pt, far)
+    sup = flow.at_area_ratio(np.maximum(A9 / A8, 1.0), SUPERSONIC)
+    npr, npr_design = Pt / p0, Pt / sup.p
+    if not (npr > npr_design).all():
+        return None
+    m = A8 * flow.flux_sonic
+    nan = np.full_like(Pt, np.nan)
+    return {"regime": np.full_like(Pt, float(UNDER_EXPANDED)), "thrust_gross": m * sup.V + (sup.p - p0) * A9,
+            "V_exit": sup.V, "p_exit": sup.p, "mach_exit": sup.mach, "mach_throat": np.ones_like(Pt), "npr": npr,
+            "shock_area_ratio": nan, "exit_area_ideal": nan, "design_margin": np.log(npr / npr_design)}
 
 
 @register("cd-nozzle")
@@ -101,7 +139,7 @@ class CDNozzle(Component):
         A8 = v["throat_area"]
         ideal = v["expansion"] == "ideal"
         A9 = np.where(ideal, A8, np.maximum(v["exit_area"], A8))
-        Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.clip(pa.far, 0.0, None), pb.Pt
+        Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.maximum(pa.far, 0.0), pb.Pt
         m_un, m_ch = np.empty(v.n), np.empty(v.n)
         for gas, sel in port_gas(v, "a"):
             m_un[sel], m_ch[sel] = nozzle_flows(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], p0[sel])
@@ -111,6 +149,13 @@ class CDNozzle(Component):
         want = v.ctx.want_outputs or v.group.promoted_outputs
         if not want:
             return
+        if not v.ctx.want_outputs and not ideal.any() and v.group.promoted_outputs <= UNDER_EXPANDED_OUTPUTS:
+            groups = port_gas(v, "a")  # another block reads some outputs: an under-expanded jet needs less
+            light = None if len(groups) > 1 else under_expanded(groups[0][0], Pt, Tt, far, A8, A9, np.minimum(p0, Pt))
+            if light is not None:
+                for k, values in light.items():
+                    v.output(k, values)
+                return
         fields = ("regime", "thrust_gross", "V_exit", "p_exit", "mach_exit", "mach_throat", "npr",
                   "shock_area_ratio")
         fields += ("exit_area_ideal",)

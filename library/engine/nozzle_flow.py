@@ -65,9 +65,10 @@ from typing import NamedTuple
 import numpy as np
 
 from hitecc.errors import InputError
+from hitecc.library.gas.thermo.memo import Memo, key_of
 
 from .area_mach import SUBSONIC, SUPERSONIC, Isentrope, area_ratio_mach
-from .normal_shock import normal_shock, shock_from_upstream
+from .normal_shock import ShockJump, normal_shock, shock_from_upstream
 from .roots import bracketed_newton, illinois
 
 UNCHOKED, SHOCK_INSIDE, OVER_EXPANDED, UNDER_EXPANDED = 0, 1, 2, 3
@@ -165,7 +166,7 @@ def nozzle_operation(gas, Pt, Tt, far, A8, A9, p0) -> NozzleOperation:
     flow = Isentrope(gas, Tt, Pt, far)
     exit_sub = flow.at_area_ratio(area_ratio, SUBSONIC)
     exit_sup = flow.at_area_ratio(area_ratio, SUPERSONIC)
-    exit_shock = normal_shock(gas, exit_sup.T, exit_sup.p, exit_sup.mach, far)
+    exit_shock = _exit_shock(gas, exit_sup, far)
     npr, npr_choke = Pt / p0, Pt / exit_sub.p
     npr_shock, npr_design = Pt / np.asarray(exit_shock.p2), Pt / exit_sup.p
     regime = np.where(npr <= npr_choke, UNCHOKED, np.where(npr <= npr_shock, SHOCK_INSIDE,
@@ -207,6 +208,22 @@ def nozzle_operation(gas, Pt, Tt, far, A8, A9, p0) -> NozzleOperation:
                   shock_p_downstream=shock_p_downstream, npr=npr, npr_choke=npr_choke, npr_shock_at_exit=npr_shock,
                   npr_design=npr_design)
     return NozzleOperation(**{key: _out(np.reshape(value, shape)) for key, value in fields.items()})
+
+
+_shock_memo = Memo(64)
+
+
+def _exit_shock(gas, exit_sup, far):
+    """The normal shock standing in the exit plane of the supersonic exit state. Behind-shock T, M
+    and pt2/pt1 depend on the upstream (T, M, far) only and p2 is proportional to p1: the jump is
+    computed at p1 = 1 Pa, memoised on the exact bytes of (T, M, far), and scaled by p1."""
+    key = (gas, key_of(exit_sup.T), key_of(exit_sup.mach), key_of(far))
+    unit = _shock_memo.get(key)
+    if unit is None:
+        unit = normal_shock(gas, exit_sup.T, 1.0, exit_sup.mach, far)
+        if np.size(unit.p2) <= 256:
+            _shock_memo.put(key, unit)
+    return ShockJump(unit.T2, unit.p2 * exit_sup.p, unit.M2, unit.pt_ratio)
 
 
 def _exit_behind_internal_shock(gas, Tt, Pt, far, m_dot, A8, A9, p0, exit_sup, exit_shock, k):

@@ -16,6 +16,7 @@ import numpy as np
 from hitecc.library.engine.gas import P_STD, T_STD, by_section
 from hitecc.library.engine.mapped import evaluate_maps, scaled_maps
 from hitecc.library.engine.transport import FLOW_EPS, carry, work_transfer
+from hitecc.library.gas.thermo.memo import Memo, key_of
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -52,10 +53,30 @@ def shaft_torque(v, power: np.ndarray) -> np.ndarray:
     return power * omega / (omega * omega + eps * eps)
 
 
-def isentropic_h(v, port: str, T1, p1, p2, far) -> np.ndarray:
-    """h at the end of the isentropic change from (T1, p1) to p2 in the gas of `port`'s node."""
-    return by_section(v, port, lambda gas, T, pa, pb, f: gas.h(gas.isentropic_T(T, pa, pb, f), f, pb), v.n,
-                      T1, p1, p2, far)
+_isentropic_memo = Memo(64)
+
+
+def _isentropic_h(gas, T1, p1, pr, far):
+    """h(T2, far), s(T2, pr p1) = s(T1, p1). A frozen gas's T2 depends on (T1, pr, far) only, so it is
+    evaluated at p1 = 1 (same T2 to round-off, a function of those three alone) and memoised on their
+    exact bytes (library/gas/thermo/memo.py): a finite-difference column that moves a pressure or the
+    flow, but not the map's pressure ratio, reuses it (identical numbers). The equilibrium gas needs
+    the pressures themselves."""
+    if gas.needs_pressure:
+        p2 = pr * p1
+        return gas.h(gas.isentropic_T(T1, p1, p2, far), far, p2)
+    key = (gas, key_of(T1), key_of(pr), key_of(far))
+    h = _isentropic_memo.get(key)
+    if h is None:
+        h = np.asarray(gas.h(gas.isentropic_T(T1, 1.0, pr, far), far), dtype=float)
+        h.flags.writeable = False
+        _isentropic_memo.put(key, h)
+    return h
+
+
+def isentropic_h(v, port: str, T1, p1, pr, far) -> np.ndarray:
+    """h at the end of the isentropic change from (T1, p1) to pr p1 in the gas of `port`'s node."""
+    return by_section(v, port, _isentropic_h, v.n, T1, p1, pr, far)
 
 
 def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
@@ -68,7 +89,7 @@ def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
 
 
 def _far(port) -> np.ndarray:
-    return np.clip(port.far, 0.0, None)
+    return np.maximum(port.far, 0.0)
 
 
 @register("compressor")
@@ -114,7 +135,7 @@ class Compressor(Component):
         v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
         v.residual("pressure", pb.Pt - at["PR"] * pa.Pt)
         far = _far(pa)
-        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, at["PR"] * pa.Pt, far)
+        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, at["PR"], far)
         h_out = pa.h + (h_is - pa.h) / at["eff"]
         power = m * (h_out - pa.h)
         torque = shaft_torque(v, power)
@@ -178,7 +199,7 @@ class Turbine(Component):
         v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
         v.residual("pressure", pa.Pt - at["PR"] * pb.Pt)
         far = _far(pa)
-        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, pa.Pt / at["PR"], far)
+        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, 1.0 / at["PR"], far)
         h_out = pa.h - at["eff"] * (pa.h - h_is)
         power = m * (pa.h - h_out)
         torque = v["mech_eff"] * shaft_torque(v, power)

@@ -1,8 +1,8 @@
 """Timing of the gas models on 1e3 points: `python -m hitecc.library.gas.thermo.bench`.
 
 Prints microseconds per point (best of several repeats) for h(T, far), T_from_h, s, T_from_s and
-the isentropic and Mach relations. The figures quoted in models.py and docs/gas-thermo.md come
-from this script.
+the isentropic and Mach relations, and per call on one point (nasa-frozen). The figures quoted in
+models.py and docs/gas-thermo.md come from this script.
 """
 
 from __future__ import annotations
@@ -45,6 +45,16 @@ def main():
     rows.append(("equilibrium (jet-a)", "T_from_h", per_point(lambda: eq.T_from_h(h_eq, far, p), repeat=2)))
     for label, what, us in rows:
         print(f"{label:26s} {what:18s} {us:8.3f} us/point")
+    # one point per call, a far per point: what a network's element pays (numpy's per-call overhead)
+    model = get_gas_model("nasa-frozen")
+    T1, f1, p1 = np.array([822.0]), np.array([0.022]), np.array([8e5])
+    h1, s1 = model.h(T1, f1), model.s(T1, p1, f1)
+    calls = (("h(T, far)", lambda: model.h(T1, f1)), ("T_from_h", lambda: model.T_from_h(h1, f1)),
+             ("s(T, p, far)", lambda: model.s(T1, p1, f1)), ("T_from_s", lambda: model.T_from_s(s1, p1, f1)),
+             ("isentropic_T", lambda: model.isentropic_T(T1, p1, 5 * p1, f1)),
+             ("static_from_total", lambda: model.static_from_total(T1, p1, 1.0, f1)))
+    for what, fn in calls:
+        print(f"{'nasa-frozen, one point':26s} {what:18s} {per_point(fn) * N:8.1f} us/call")
 
 
 if __name__ == "__main__":

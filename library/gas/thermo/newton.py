@@ -7,7 +7,12 @@ wild target cannot send an iterate to T <= 0, and a bracket narrowed by every ev
 bisection (in ln T) replacing any step that leaves it, so a cp that varies wildly (the equilibrium
 dissociation peak) cannot make Newton cycle. All points iterate until the last has converged (a
 converged point's Newton step is ~0, so it stays put); a point that has not converged after
-MAX_ITER steps raises DomainError, which the network Newton solvers treat as "shorten the step"."""
+MAX_ITER steps raises DomainError, which the network Newton solvers treat as "shorten the step".
+
+solve_T_halley is the fast path for smooth fits (nasa-frozen): Halley's cubically convergent step
+from the exact first and second derivatives, returning after the step that falls below 2e-6
+(two property evaluations from a perfect-gas guess instead of 4-6), and handing any point it has
+not converged in HALLEY_MAX_ITER steps to solve_T."""
 
 from __future__ import annotations
 
@@ -62,3 +67,49 @@ def solve_T(residual_and_slope, T0, log_space: bool = False, what: str = "T", re
     bad = ~np.atleast_1d(done)
     raise DomainError(f"{what}: Newton inversion did not converge at {int(np.count_nonzero(bad))} point(s) "
                       f"(last iterate {np.atleast_1d(T)[bad][:3]})")
+
+
+HALLEY_TOL = 2e-6  # relative step below which a Halley step is the last one (its error ~ step^3 < 1e-17)
+HALLEY_MAX_ITER = 8  # then the safeguarded solve_T takes over from the last iterate
+
+
+def solve_T_halley(residual_and_derivatives, T0, log_space: bool = False, what: str = "T",
+                   T_break: float | None = None, accept_tol: float = HALLEY_TOL):
+    """Solve r(T) = 0 elementwise by Halley's method; for smooth fits (the frozen NASA polynomials).
+
+    residual_and_derivatives(T) -> (r, r', r'') with derivatives in T (or in ln T if log_space).
+    The step is Halley's
+
+        dx = (r / r') / (c - 1),    c = r r'' / (2 r'^2)   (c limited to [-1, 1/2]),
+
+    which converges cubically: once every point's step is below accept_tol (2e-6) relative, the
+    stepped iterate is the root to ~(2e-6)^3 relative, below round-off, so it is returned without
+    another evaluation (two evaluations from a guess within a few per cent). The limits on c keep the
+    step in the Newton direction, between half and twice Newton's (an undefined c, where r' = 0, counts
+    as 1/2, so the step is the capped Newton step). The fits are
+    only piecewise smooth: a last step that crosses the range break T_break (where the two
+    polynomials disagree by ~1e-9) is not accepted unless it is below REL_TOL (a target in the fits'
+    jump has no exact root). Steps are capped like solve_T's (a factor e^0.5 in T) and the iterate
+    clipped to [T_FLOOR, T_CEILING]; points not converged after HALLEY_MAX_ITER steps are handed to
+    solve_T's bracketed Newton from the last iterate (the same root, only slower).
+    """
+    T = np.maximum(np.minimum(np.array(T0, dtype=float), T_CEILING), T_FLOOR)
+    for _ in range(HALLEY_MAX_ITER):
+        r, d1, d2 = residual_and_derivatives(T)
+        newton = r / d1
+        step = newton / (np.fmax(np.fmin(0.5 * newton * d2 / d1, 0.5), -1.0) - 1.0)
+        if log_space:
+            step = np.maximum(np.minimum(step, MAX_LOG_STEP), -MAX_LOG_STEP)
+            T_new = T * np.exp(step)
+        else:
+            step = np.maximum(np.minimum(step, _UP * T), -_DOWN * T) / T
+            T_new = T * (1.0 + step)
+        T_new = np.maximum(np.minimum(T_new, T_CEILING), T_FLOOR)
+        if np.abs(step).max(initial=0.0) <= accept_tol:
+            if T_break is None:
+                return T_new[()] if T_new.ndim == 0 else T_new
+            crossed = ((T_new >= T_break) != (T >= T_break)) & (np.abs(step) > REL_TOL)
+            if not crossed.any():
+                return T_new[()] if T_new.ndim == 0 else T_new
+        T = T_new
+    return solve_T(lambda T: residual_and_derivatives(T)[:2], T, log_space=log_space, what=what)

@@ -114,7 +114,9 @@ def test_variable_cp_area_ratio_round_trip():
     ar = np.array([1.0, 1.0001, 1.01, 1.5, 3.0, 10.0, 60.0])
     for branch in ("subsonic", "supersonic"):
         M = area_ratio_mach(NASA, 1800.0, 2e5, ar, 0.04, branch)
-        assert np.allclose(area_ratio_of_mach(NASA, 1800.0, 2e5, M, 0.04), ar, rtol=1e-11, atol=0)
+        # A/A* = 60 subsonic is M ~ 0.01, where M^2 ~ Tt - T ~ 3e-5 K/K: the root finder's last step in
+        # ln T (tolerance 1e-14) and the round-off of h leave ~1e-11 in A/A* (round-off, whichever side)
+        assert np.allclose(area_ratio_of_mach(NASA, 1800.0, 2e5, M, 0.04), ar, rtol=3e-11, atol=0)
         assert np.all(np.diff(M) < 0) if branch == "subsonic" else np.all(np.diff(M) > 0)
 
 
