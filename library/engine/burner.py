@@ -63,6 +63,9 @@ class Burner(Component):
     """
 
     ports = {"a": Port("gaspath"), "b": Port("gaspath"), "fuel": Port("liquid")}
+    # through names are shared by the gas and the liquid ports: each entry is the union of their dependencies
+    flow_sources = {"m_dot": ("m_dot", "w_fuel"), "m_fuel": ("m_dot", "w_fuel", "a.far", "b.far"),
+                    "H_dot": ("m_dot", "w_fuel", "a.Tt", "b.Tt", "a.far", "b.far", "fuel.p", "fuel.h")}
     params = {
         "dPqP": Param("1", 0.0, (0.0, 0.9), "total-pressure loss as a fraction of the inlet's"),
         "eta": Param("1", 1.0, (0.0, 1.0), "combustion efficiency"),

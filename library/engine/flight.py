@@ -110,6 +110,8 @@ class RamInlet(Component):
     """
 
     ports = {"a": Port("gaspath"), "b": Port("gaspath")}
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "a.Tt", "b.Tt", "a.far", "b.far"),
+                    "m_fuel": ("m_dot", "a.far", "b.far")}
     params = {"pi_d": Param("1", 1.0, (0.0, 1.0), "subsonic diffuser recovery", strictly_positive=True),
               "ram_law": Param(choices=("mil-e-5008b", "none"), default="mil-e-5008b",
                                doc="ram recovery law (none: eta_r = 1, the ideal inlet)"),

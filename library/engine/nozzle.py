@@ -119,6 +119,8 @@ class CDNozzle(Component):
     """
 
     ports = {"a": Port("gaspath"), "b": Port("gaspath")}
+    flow_sources = {"m_dot": ("m_dot",), "H_dot": ("m_dot", "a.Tt", "b.Tt", "a.far", "b.far"),
+                    "m_fuel": ("m_dot", "a.far", "b.far")}
     params = {"m_nominal": Param("kg/s", 10.0, (0.0, None), "nominal mass flow", strictly_positive=True),
               "expansion": Param(choices=("actual", "ideal"), default="actual",
                                  doc="exit geometry, or ideal expansion to the ambient pressure")}

@@ -114,6 +114,9 @@ class Compressor(Component):
 
     map_kind = "compressor"
     ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
+    flow_sources = {"m_dot": ("m_dot",), "m_fuel": ("m_dot", "a.far", "b.far"),
+                    "H_dot": ("m_dot", "rline", "a.Pt", "a.Tt", "a.far", "b.Tt", "b.far", "shaft.omega"),
+                    "torque": ("m_dot", "rline", "a.Pt", "a.Tt", "a.far", "shaft.omega")}
     params = dict(MAP_PARAMS)
     unknowns = {"m_dot": Unknown("kg/s", "design_flow", init="design_flow"), "rline": Unknown("1", 1.0, init=2.0)}
     equations = {"flow": Equation("kg/s", "design_flow"), "pressure": Equation("Pa", 1e5)}
@@ -177,6 +180,9 @@ class Turbine(Component):
 
     map_kind = "turbine"
     ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
+    flow_sources = {"m_dot": ("m_dot",), "m_fuel": ("m_dot", "a.far", "b.far"),
+                    "H_dot": ("m_dot", "pr_map", "a.Pt", "a.Tt", "a.far", "b.Tt", "b.far", "shaft.omega"),
+                    "torque": ("m_dot", "pr_map", "a.Pt", "a.Tt", "a.far", "shaft.omega")}
     params = {**MAP_PARAMS, "mech_eff": Param("1", 1.0, (0.0, 1.0), "mechanical efficiency of the spool",
                                               strictly_positive=True)}
     unknowns = {"m_dot": Unknown("kg/s", "design_flow", init="design_flow"), "pr_map": Unknown("1", 1.0, init=4.0)}
