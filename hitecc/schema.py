@@ -279,8 +279,8 @@ def node_model_schema(cls: type[Component], domain: str) -> dict:
         "storage": {"type": "object", "additionalProperties": False,
                     "description": f"{cls.type_name} parameters",
                     "properties": {p: param_schema(d) for p, d in cls.params.items()}},
-        "boundary": {"type": "object", "additionalProperties": False, "required": [k for k, i in cls.boundary_keys.items()
-                                                                           if cls.inputs[i].default is None],
+        "boundary": {"type": "object", "additionalProperties": False,
+                     "required": [k for k, i in cls.boundary_keys.items() if cls.inputs[i].default is None],
                      "description": "fixed state: " + (", ".join(cls.boundary_keys) or "(none for this model)"),
                      "properties": {k: input_schema(cls.inputs[i]) for k, i in cls.boundary_keys.items()}},
         "init": _init_schema(node_init_keys(domain)),

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hitecc.assembly import design
 from hitecc.assembly.checks import check_references, check_structure
 from hitecc.assembly.initial import initial_state
 from hitecc.assembly.layout import Layout
@@ -25,7 +26,6 @@ from hitecc.integrate.driver import IntegratorOptions, integrate
 from hitecc.loader.network import load_network
 from hitecc.model.network import Network
 from hitecc.observers.monitors import Monitor
-from hitecc.assembly import design
 from hitecc.record.sizing import sizing_table
 from hitecc.record.summary import Timing
 from hitecc.solve.newton import NewtonOptions, NewtonStats

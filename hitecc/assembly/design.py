@@ -15,7 +15,8 @@ without checking the parameter, as library/engine/mapped.py does for map scalars
 The first trim of a run solves the design point, with the inputs named in `conditions` held at their
 design values (e.g. the power lever at maximum). It starts from an off-design trim at those conditions
 with the file's parameter values (Newton from a converged neighbour rather than from the guesses); then
-the values are frozen (`freeze`) and the run trims off-design at its own inputs from the design state. Jacobian: a varied parameter's column touches every row its
+the values are frozen (`freeze`) and the run trims off-design at its own inputs from the design state.
+Jacobian: a varied parameter's column touches every row its
 instance writes (its equations, its ports' node balances, its promoted outputs) and its own row.
 """
 
@@ -24,7 +25,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 
 
 @dataclass

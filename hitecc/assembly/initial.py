@@ -13,7 +13,6 @@ from __future__ import annotations
 import numpy as np
 
 from hitecc.assembly import design
-
 from hitecc.assembly.graph import network_graph
 
 

@@ -172,6 +172,7 @@ class Layout:
                     group.params[pname][i] = np.asarray(values, dtype=float)
             else:
                 group.params[pname] = np.array(raw, dtype=float)
+        cls.validate(group)  # before anything (unknown scales, initial values) is derived from the parameters
         self._alloc_unknowns(group)
         self._alloc_equations(group)
         for ename in cls.events:
@@ -184,7 +185,6 @@ class Layout:
                 if path not in self.variables:
                     self.variables[path] = VariableRef("output", gid=group.gid, name=oname, instance=i,
                                                        unit=decl.unit)
-        cls.validate(group)
         self.groups.append(group)
 
     def _index_node_rows(self) -> None:
@@ -250,6 +250,16 @@ class Layout:
         group.promoted_outputs.add(ref.name)
         self.variables[path] = VariableRef("unknown", index=unknown, unit=decl.unit)
         return unknown
+
+    def domain_nodes_by(self, domain: str, param: str) -> dict[str, np.ndarray]:
+        """Domain-local node indices of every node of `domain`, by the value of its choice parameter
+        `param` (a node's fluid, a gas-path node's section), in sorted order of the values."""
+        parts: dict[str, list[np.ndarray]] = {}
+        for g in self.groups:
+            if g.kind == "node" and g.domain == domain:
+                for value in np.unique(g.params[param]):
+                    parts.setdefault(str(value), []).append(g.domain_nodes[g.params[param] == value])
+        return {value: np.concatenate(parts[value]) for value in sorted(parts)}
 
     def add_unknown_and_row(self, name: str, unit: str, scale: float, owner: str, equation: str,
                             residual_scale: float) -> tuple[int, int]:

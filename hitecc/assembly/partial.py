@@ -120,12 +120,7 @@ class PartialEvaluator:
             ctx.inflow = self._replay(base, ctx, plan)
             for g in plan.nodes:
                 g.component.evaluate(View(ctx, g))
-        if system.hold:
-            system._hold_sampled(ctx)
-        for p in system.layout.promotions:
-            ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
-        if layout.design_unknowns:
-            design.residuals(layout, y, ctx.r)
+        system.finish(ctx, y)
         return ctx.r
 
     @staticmethod

@@ -125,13 +125,18 @@ class System:
             g.component.evaluate(View(ctx, g))
         for g in self.node_groups:
             g.component.evaluate(View(ctx, g))
+        self.finish(ctx, y)
+        return ctx
+
+    def finish(self, ctx: EvalContext, y: np.ndarray) -> None:
+        """The rows no component writes: held sampled blocks, promoted outputs, design-point rows (shared
+        by full and partial evaluations)."""
         if self.hold:
             self._hold_sampled(ctx)
         for p in self.layout.promotions:
             ctx.r[p.row] = y[p.unknown] - ctx.outputs[p.gid][p.name][p.instance]
         if self.layout.design_unknowns:
             design.residuals(self.layout, y, ctx.r)
-        return ctx
 
     def check_states(self, t: float, y: np.ndarray, yd: np.ndarray, ctx: EvalContext | None = None) -> None:
         """Raise a located InputError if an accepted state is outside a model's validity range

@@ -783,7 +783,8 @@ class NetworkBuilder:
                                        "controls.<control>.<parameter>")
             name, pname = ".".join(parts[1:-1]), parts[-1]
             if name not in tables[parts[0]]:
-                raise self.err(f"unknown {parts[0][:-1]} {name!r}", where, suggestions=did_you_mean(name, tables[parts[0]]))
+                raise self.err(f"unknown {parts[0][:-1]} {name!r}", where,
+                               suggestions=did_you_mean(name, tables[parts[0]]))
             comp = tables[parts[0]][name]
             cls = registry.lookup(comp.kind, comp.type_name)
             numeric = [p for p, d in cls.params.items() if d.choices is None and not d.vector and not d.file]

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hitecc.library.engine.burner import fuel_enthalpy
+from hitecc.library.engine.burner import combustor
 from hitecc.library.engine.gas import network_gas
-from hitecc.library.engine.transport import FLOW_EPS, carry, direction
+from hitecc.library.engine.transport import FLOW_EPS
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Event, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -86,25 +86,15 @@ class AfterburnerStage(Component):
     sizing = {"peak_fuel_flow": ("max", "w_fuel"), "peak_heat_release": ("max", "heat_release")}
 
     def evaluate(self, v) -> None:
-        pa, pb, fp = v.port("a"), v.port("b"), v.port("fuel")
+        pa = v.port("a")
         m, w = v["m_dot"], v["w_fuel"]
         lit = v.mode == LIT
         m_eps = FLOW_EPS * v["m_nominal"]
-        s = direction(m, m_eps)
-        pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
-        dpqp = np.where(lit, v["dPqP_lit"], v["dPqP_unlit"])
-        v.residual("loss", pa.Pt - pb.Pt - dpqp * s * pt_up)
-        v.residual("injection", fp.p - pa.Pt)
         theta = ((pa.Pt / v["Pt_ref"]) ** 1.75 * np.exp((pa.Tt - v["Tt_ref"]) / LOADING_T)
                  * v["m_ref"] / np.maximum(np.abs(m), m_eps))
         k = -np.log(1.0 - v["eta_ref"] / v["eta_max"])
         eta = np.where(lit, v["eta_max"] * (1.0 - np.exp(-k * theta)), 0.0)
-        h_fuel, lhv = fuel_enthalpy(v)
-        H_gas, fuel_gas = carry(v, m, m_eps)
-        H_out = H_gas + w * (h_fuel - (1.0 - eta) * lhv)
-        v.flow("a", m_dot=m, H_dot=H_gas, m_fuel=fuel_gas)
-        v.flow("b", m_dot=-(m + w), H_dot=-H_out, m_fuel=-(fuel_gas + w))
-        v.flow("fuel", m_dot=w, H_dot=w * fp.h)
+        lhv, _ = combustor(v, m, w, m_eps, np.where(lit, v["dPqP_lit"], v["dPqP_unlit"]), eta)
         far_local = local_far(v, m, w)
         light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
                                           pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,

@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from hitecc.library.engine.fuel import FUEL_FLUIDS, formation_enthalpy, lower_heating_value, port_fluids, \
-    sensible_reference
+from hitecc.library.engine.fuel import (
+    FUEL_FLUIDS,
+    formation_enthalpy,
+    lower_heating_value,
+    port_fluids,
+    sensible_reference,
+)
 from hitecc.library.engine.gas import is_sensible, network_gas
-from hitecc.library.engine.transport import FLOW_EPS, carry, direction
+from hitecc.library.engine.transport import FLOW_EPS, carry, pressure_loss
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -25,6 +30,24 @@ def fuel_enthalpy(v, w_fuel_port: str = "fuel") -> tuple[np.ndarray, np.ndarray]
     fp = v.port(w_fuel_port)
     h_ref = sensible_reference(layout, fp.node_index, fp.p)
     return formation_enthalpy(fuel) + fp.h - h_ref, np.full(v.n, lower_heating_value(model.name, fuel))
+
+
+def combustor(v, m, w, m_eps, dPqP, eta, with_fuel_mass=1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Residuals and port flows shared by the burner and the afterburner stages; returns (LHV, m_fuel out).
+
+    loss: the fractional pressure loss (transport.pressure_loss); injection: p_fuel = Pt_a.
+    H_b = m h_up + w (h_fuel - (1 - eta) LHV); m_dot at b is m + with_fuel_mass w, m_fuel at b m x_up + w;
+    the fuel port gives w at its own (fluid-datum) enthalpy."""
+    pa, fp = v.port("a"), v.port("fuel")
+    v.residual("loss", pressure_loss(v, m, m_eps, dPqP))
+    v.residual("injection", fp.p - pa.Pt)
+    h_fuel, lhv = fuel_enthalpy(v)
+    H_gas, fuel_gas = carry(v, m, m_eps)
+    fuel_out = fuel_gas + w
+    v.flow("a", m_dot=m, H_dot=H_gas, m_fuel=fuel_gas)
+    v.flow("b", m_dot=-(m + with_fuel_mass * w), H_dot=-(H_gas + w * (h_fuel - (1.0 - eta) * lhv)), m_fuel=-fuel_out)
+    v.flow("fuel", m_dot=w, H_dot=w * fp.h)
+    return lhv, fuel_out
 
 
 def _check_fluids(v, fuel: str) -> None:
@@ -83,22 +106,10 @@ class Burner(Component):
     sizing = {"peak_fuel_flow": ("max", "w_fuel"), "peak_heat_release": ("max", "heat_release")}
 
     def evaluate(self, v) -> None:
-        pa, pb, fp = v.port("a"), v.port("b"), v.port("fuel")
         m, w = v["m_dot"], v["w_fuel"]
-        m_eps = FLOW_EPS * v["m_nominal"]
-        s = direction(m, m_eps)
-        pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
-        v.residual("loss", pa.Pt - pb.Pt - v["dPqP"] * s * pt_up)
-        v.residual("injection", fp.p - pa.Pt)
-        h_fuel, lhv = fuel_enthalpy(v)
-        H_air, x_air = carry(v, m, m_eps)
-        H_out = H_air + w * (h_fuel - (1.0 - v["eta"]) * lhv)
         with_fuel = (v["fuel_mass"] == "included").astype(float)
+        lhv, fuel_out = combustor(v, m, w, FLOW_EPS * v["m_nominal"], v["dPqP"], v["eta"], with_fuel)
         m_out = m + with_fuel * w
-        fuel_out = x_air + w
-        v.flow("a", m_dot=m, H_dot=H_air, m_fuel=x_air)
-        v.flow("b", m_dot=-m_out, H_dot=-H_out, m_fuel=-fuel_out)
-        v.flow("fuel", m_dot=w, H_dot=w * fp.h)
         v.output("far_out", fuel_out / np.maximum(m_out - fuel_out, 1e-12))
         v.output("heat_release", v["eta"] * w * lhv)
         v.output("lhv_used", lhv)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hitecc.library.engine.transport import FLOW_EPS, direction, pass_through
+from hitecc.library.engine.transport import FLOW_EPS, pass_through, pressure_loss
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -35,8 +35,6 @@ class Duct(Component):
         pa, pb = v.port("a"), v.port("b")
         m = v["m_dot"]
         m_eps = FLOW_EPS * v["m_nominal"]
-        s = direction(m, m_eps)
-        pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
-        v.residual("loss", pa.Pt - pb.Pt - v["dPqP"] * s * pt_up)
+        v.residual("loss", pressure_loss(v, m, m_eps, v["dPqP"]))
         pass_through(v, m, m_eps)
         v.output("pressure_ratio", pb.Pt / pa.Pt)

@@ -6,9 +6,9 @@ import numpy as np
 
 from hitecc.library.engine.atmosphere import constant_q_altitude, freestream
 from hitecc.library.engine.gas import network_gas
-from hitecc.library.engine.nodes import GASPATH_UNKNOWNS, _GasPathNode
+from hitecc.library.engine.nodes import FixedStateNode, _GasPathNode
 from hitecc.library.engine.recovery import ram_recovery
-from hitecc.library.engine.transport import FLOW_EPS, direction, pass_through
+from hitecc.library.engine.transport import FLOW_EPS, pass_through, pressure_loss
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Input, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -37,7 +37,7 @@ def flight_state(v) -> dict:
 
 
 @register("gaspath-flight")
-class FlightCondition(_GasPathNode):
+class FlightCondition(FixedStateNode):
     """The free stream ahead of the inlet: U.S. Standard Atmosphere 1976 and the flight Mach number.
 
     Unknowns Pt, Tt, far; equations Pt = Pt0, Tt = Tt0, far = 0 with (Tt0, Pt0) the free-stream totals of the
@@ -58,10 +58,6 @@ class FlightCondition(_GasPathNode):
               "q": Input("Pa", 47.9e3, (0.0, None), "dynamic pressure (trajectory: constant-q)")}
     boundary_keys = {"mach": "mach", "altitude": "altitude", "q": "q"}
     actuated = "mach"
-    carried = {"Tt": "Tt_fixed", "far": "far_fixed"}
-    balance_equations = ()
-    unknowns = dict(GASPATH_UNKNOWNS)
-    equations = {"Pt_fixed": Equation("Pa", 1e5), "Tt_fixed": Equation("K", 500.0), "far_fixed": Equation("1", 0.02)}
     outputs = {**_GasPathNode.outputs, "p_amb": Output("Pa", 1e4), "T_amb": Output("K", 250.0),
                "V0": Output("m/s", 500.0), "flight_altitude": Output("m", 1e4), "flight_mach": Output("1", 1.0),
                "dynamic_pressure": Output("Pa", 1e4)}
@@ -84,9 +80,7 @@ class FlightCondition(_GasPathNode):
 
     def evaluate(self, v) -> None:
         fs = flight_state(v)
-        v.residual("Pt_fixed", v["Pt"] - fs["Pt0"])
-        v.residual("Tt_fixed", v["Tt"] - fs["Tt0"])
-        v.residual("far_fixed", v["far"])
+        self.fix_state(v, fs["Pt0"], fs["Tt0"], 0.0)
         for name in ("p_amb", "T_amb", "V0"):
             v.output(name, fs[name])
         v.output("flight_altitude", fs["altitude"])
@@ -123,14 +117,11 @@ class RamInlet(Component):
     outputs = {"recovery": Output("1", 1.0), "ram_drag": Output("N", 1e4)}
 
     def evaluate(self, v) -> None:
-        pa, pb = v.port("a"), v.port("b")
         m = v["m_dot"]
         m_eps = FLOW_EPS * v["m_nominal"]
-        s = direction(m, m_eps)
         eta_r = np.where(v["ram_law"] == "none", 1.0, ram_recovery(np.maximum(v["mach"], 0.0)))
         eta = eta_r * v["pi_d"]
-        pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
-        v.residual("recovery", pa.Pt - pb.Pt - (1.0 - eta) * s * pt_up)
+        v.residual("recovery", pressure_loss(v, m, m_eps, 1.0 - eta))
         pass_through(v, m, m_eps)
         v.output("recovery", eta)
         v.output("ram_drag", m * v["V0"])

@@ -46,15 +46,7 @@ def domain_sections(layout) -> list[tuple[str, np.ndarray]]:
     """(section, gas-path node indices) over every gas-path node group (computed once)."""
     found = layout.__dict__.get("_gaspath_sections")
     if found is None:
-        parts: dict[str, list[np.ndarray]] = {}
-        for g in layout.groups:
-            if g.kind == "node" and g.domain == "gaspath":
-                for name in SECTION_CODES:
-                    sel = g.params["section"] == name
-                    if sel.any():
-                        parts.setdefault(name, []).append(g.domain_nodes[sel])
-        found = [(name, np.concatenate(p)) for name, p in parts.items()]
-        layout._gaspath_sections = found
+        found = layout._gaspath_sections = list(layout.domain_nodes_by("gaspath", "section").items())
     return found
 
 

@@ -38,8 +38,12 @@ there: the corrected-speed reference), map_speed, map_line (the map point the de
 DESIGN_KEYS = ("design_flow", "design_PR", "design_eff", "map_speed", "map_line")
 
 
-def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
-    """(scaled map, instance indices) per distinct map and design point of the group (cached)."""
+def scaled_maps(group, kind: str, params_fixed: bool = False) -> list[tuple[ScaledMap, np.ndarray]]:
+    """(scaled map, instance indices) per distinct map and design point of the group (cached; with
+    `params_fixed`, no design point varies the group's parameters, so the cache needs no check)."""
+    cached = group.cache.get("maps")
+    if cached is not None and params_fixed:
+        return cached[1]
     # the design values may be varied by a design-point solve: the scalars follow them
     p = group.params
     key_all = tuple(np.concatenate([np.asarray(p[k], dtype=float) for k in DESIGN_KEYS]).tolist())
@@ -74,11 +78,12 @@ def scaled_maps(group, kind: str) -> list[tuple[ScaledMap, np.ndarray]]:
     return found
 
 
-def evaluate_maps(group, kind: str, speed: np.ndarray, line: np.ndarray) -> dict[str, np.ndarray]:
+def evaluate_maps(group, kind: str, speed: np.ndarray, line: np.ndarray,
+                  params_fixed: bool = False) -> dict[str, np.ndarray]:
     """Scaled map values per instance (flow, PR, eff) and the off-map distances."""
     n = group.n
     out = {k: np.empty(n) for k in ("flow", "PR", "eff", "outside_speed", "outside_line")}
-    for smap, idx in scaled_maps(group, kind):
+    for smap, idx in scaled_maps(group, kind, params_fixed):
         at = smap.evaluate(speed[idx], line[idx])
         out["flow"][idx] = at[smap.map.flow_name]
         out["PR"][idx] = at["PR"]

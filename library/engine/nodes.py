@@ -106,8 +106,23 @@ class GasPathVolume(_GasPathNode):
         v.output("mass", mass)
 
 
+class FixedStateNode(_GasPathNode):
+    """A node whose total state is imposed (a boundary, the free stream): it absorbs any flow."""
+
+    carried = {"Tt": "Tt_fixed", "far": "far_fixed"}
+    balance_equations = ()
+    unknowns = dict(GASPATH_UNKNOWNS)
+    equations = {"Pt_fixed": Equation("Pa", 1e5), "Tt_fixed": Equation("K", 500.0), "far_fixed": Equation("1", 0.02)}
+
+    @staticmethod
+    def fix_state(v, Pt, Tt, far) -> None:
+        v.residual("Pt_fixed", v["Pt"] - Pt)
+        v.residual("Tt_fixed", v["Tt"] - Tt)
+        v.residual("far_fixed", v["far"] - far)
+
+
 @register("gaspath-boundary")
-class GasPathBoundary(_GasPathNode):
+class GasPathBoundary(FixedStateNode):
     """Fixed total state (a reservoir, the ambient, a test-cell supply).
 
     Unknowns Pt, Tt, far. Equations: Pt = Pt_set; Tt = Tt_set; far = far_set (it absorbs any flow).
@@ -119,12 +134,6 @@ class GasPathBoundary(_GasPathNode):
               "far_set": Input("1", 0.0, (0.0, None), "fuel-air ratio")}
     boundary_keys = {"Pt": "Pt_set", "Tt": "Tt_set", "far": "far_set"}
     actuated = "Pt_set"
-    carried = {"Tt": "Tt_fixed", "far": "far_fixed"}
-    balance_equations = ()
-    unknowns = dict(GASPATH_UNKNOWNS)
-    equations = {"Pt_fixed": Equation("Pa", 1e5), "Tt_fixed": Equation("K", 500.0), "far_fixed": Equation("1", 0.02)}
 
     def evaluate(self, v) -> None:
-        v.residual("Pt_fixed", v["Pt"] - v["Pt_set"])
-        v.residual("Tt_fixed", v["Tt"] - v["Tt_set"])
-        v.residual("far_fixed", v["far"] - v["far_set"])
+        self.fix_state(v, v["Pt_set"], v["Tt_set"], v["far_set"])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hitecc.library.engine.transport import FLOW_EPS, carry, direction
+from hitecc.library.engine.transport import FLOW_EPS, carry, pressure_loss
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
@@ -35,14 +35,10 @@ class Splitter(Component):
     outputs = {"bpr": Output("1", 1.0)}
 
     def evaluate(self, v) -> None:
-        pa = v.port("a")
         m_eps = FLOW_EPS * v["m_nominal"]
         for branch, loss in (("core", "dPqP_core"), ("bypass", "dPqP_bypass")):
             m = v[f"m_{branch}"]
-            s = direction(m, m_eps)
-            pb = v.port(branch)
-            pt_up = 0.5 * (1.0 + s) * pa.Pt + 0.5 * (1.0 - s) * pb.Pt
-            v.residual(branch, pa.Pt - pb.Pt - v[loss] * s * pt_up)
+            v.residual(branch, pressure_loss(v, m, m_eps, v[loss], "a", branch))
             H, mf = carry(v, m, m_eps, "a", branch)
             v.flow("a", m_dot=m, H_dot=H, m_fuel=mf)
             v.flow(branch, m_dot=-m, H_dot=-H, m_fuel=-mf)

@@ -20,6 +20,15 @@ def direction(m: np.ndarray, m_eps) -> np.ndarray:
     return m / np.sqrt(m * m + m_eps * m_eps)
 
 
+def pressure_loss(v, m: np.ndarray, m_eps, dPqP, a: str = "a", b: str = "b") -> np.ndarray:
+    """Residual of a fractional total-pressure loss that follows the flow direction:
+    Pt_a - Pt_b - dPqP s Pt_up, s = direction(m), Pt_up = (1 + s)/2 Pt_a + (1 - s)/2 Pt_b,
+    i.e. Pt_b = (1 - dPqP) Pt_a in forward flow, the mirror image in reverse flow, C1 through zero."""
+    pa, pb = v.port(a).Pt, v.port(b).Pt
+    s = direction(m, m_eps)
+    return pa - pb - dPqP * s * (0.5 * (1.0 + s) * pa + 0.5 * (1.0 - s) * pb)
+
+
 def carry(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> tuple[np.ndarray, np.ndarray]:
     """(H_dot, m_fuel) carried from port a to port b by the flow m."""
     pa, pb = v.port(a), v.port(b)

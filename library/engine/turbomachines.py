@@ -92,8 +92,40 @@ def _far(port) -> np.ndarray:
     return np.maximum(port.far, 0.0)
 
 
+class _MappedMachine(Component):
+    """What a compressor and a turbine share: a map of `map_kind` read at the inlet's corrected speed
+    and the line unknown `line_name`, the flow equation m_dot = flow delta/sqrt(theta), and the outputs
+    common to both."""
+
+    map_kind = ""
+    line_name = ""
+
+    @classmethod
+    def validate(cls, group) -> None:
+        scaled_maps(group, cls.map_kind)
+
+    def operating_point(self, v):
+        """(inlet port, relative corrected speed, corrected-flow factor sqrt(theta)/delta, map values, m_dot);
+        writes the flow residual."""
+        pa = v.port("a")
+        speed, theta, delta = corrected(v, pa)
+        at = evaluate_maps(v.group, self.map_kind, speed, v[self.line_name], params_fixed=v.params_fixed)
+        m = v["m_dot"]
+        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
+        return pa, speed, np.sqrt(theta) / delta, at, m
+
+    @staticmethod
+    def common_outputs(v, at, power, torque) -> None:
+        v.output("PR", at["PR"])
+        v.output("eff", at["eff"])
+        v.output("power", power)
+        v.output("torque", torque)
+        v.output("off_map_speed", at["outside_speed"])
+        v.output("off_map_line", at["outside_line"])
+
+
 @register("compressor")
-class Compressor(Component):
+class Compressor(_MappedMachine):
     """Map-based compressor or fan: corrected speed and R-line give corrected flow, PR and efficiency.
 
     Ports: a (inlet), b (outlet): gas path; shaft (rotational). Unknowns: m_dot [kg/s] (a -> b) and
@@ -113,6 +145,7 @@ class Compressor(Component):
     """
 
     map_kind = "compressor"
+    line_name = "rline"
     ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
     flow_sources = {"m_dot": ("m_dot",), "m_fuel": ("m_dot", "a.far", "b.far"),
                     "H_dot": ("m_dot", "rline", "a.Pt", "a.Tt", "a.far", "b.Tt", "b.far", "shaft.omega"),
@@ -125,18 +158,9 @@ class Compressor(Component):
                "torque": Output("N*m", 1e3), "off_map_speed": Output("1", 0.1), "off_map_line": Output("1", 0.1)}
     sizing = {"min_surge_margin": ("min", "surge_margin"), "peak_power": ("max_abs", "power")}
 
-    @classmethod
-    def validate(cls, group) -> None:
-        scaled_maps(group, cls.map_kind)
-
     def evaluate(self, v) -> None:
-        pa, pb = v.port("a"), v.port("b")
-        Nc, theta, delta = corrected(v, pa)
-        rline = v["rline"]
-        at = evaluate_maps(v.group, self.map_kind, Nc, rline)
-        m = v["m_dot"]
-        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
-        v.residual("pressure", pb.Pt - at["PR"] * pa.Pt)
+        pa, Nc, correction, at, m = self.operating_point(v)
+        v.residual("pressure", v.port("b").Pt - at["PR"] * pa.Pt)
         far = _far(pa)
         h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, at["PR"], far)
         h_out = pa.h + (h_is - pa.h) / at["eff"]
@@ -145,23 +169,18 @@ class Compressor(Component):
         flow_through(v, m, h_out - pa.h)
         v.flow("shaft", torque=torque)
         if v.ctx.want_outputs or v.group.promoted_outputs:
-            wc = m * np.sqrt(theta) / delta
+            wc = m * correction
             sm = np.empty(v.n)
             for smap, idx in scaled_maps(v.group, self.map_kind):
                 sm[idx] = smap.surge_margin(Nc[idx], wc[idx], at["PR"][idx])
             v.output("Nc", Nc)
             v.output("Wc", wc)
-            v.output("PR", at["PR"])
-            v.output("eff", at["eff"])
             v.output("surge_margin", sm)
-            v.output("power", power)
-            v.output("torque", torque)
-            v.output("off_map_speed", at["outside_speed"])
-            v.output("off_map_line", at["outside_line"])
+            self.common_outputs(v, at, power, torque)
 
 
 @register("turbine")
-class Turbine(Component):
+class Turbine(_MappedMachine):
     """Map-based turbine: corrected speed and expansion ratio give the flow parameter and efficiency.
 
     Ports: a (inlet), b (outlet): gas path; shaft (rotational). Unknowns: m_dot [kg/s] (a -> b) and
@@ -179,6 +198,7 @@ class Turbine(Component):
     """
 
     map_kind = "turbine"
+    line_name = "pr_map"
     ports = {"a": Port("gaspath"), "b": Port("gaspath"), "shaft": Port("rotational")}
     flow_sources = {"m_dot": ("m_dot",), "m_fuel": ("m_dot", "a.far", "b.far"),
                     "H_dot": ("m_dot", "pr_map", "a.Pt", "a.Tt", "a.far", "b.Tt", "b.far", "shaft.omega"),
@@ -192,18 +212,9 @@ class Turbine(Component):
                "off_map_speed": Output("1", 0.1), "off_map_line": Output("1", 0.1)}
     sizing = {"peak_power": ("max_abs", "power")}
 
-    @classmethod
-    def validate(cls, group) -> None:
-        scaled_maps(group, cls.map_kind)
-
     def evaluate(self, v) -> None:
-        pa, pb = v.port("a"), v.port("b")
-        Np, theta, delta = corrected(v, pa)
-        line = v["pr_map"]
-        at = evaluate_maps(v.group, self.map_kind, Np, line)
-        m = v["m_dot"]
-        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
-        v.residual("pressure", pa.Pt - at["PR"] * pb.Pt)
+        pa, Np, correction, at, m = self.operating_point(v)
+        v.residual("pressure", pa.Pt - at["PR"] * v.port("b").Pt)
         far = _far(pa)
         h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, 1.0 / at["PR"], far)
         h_out = pa.h - at["eff"] * (pa.h - h_is)
@@ -213,10 +224,5 @@ class Turbine(Component):
         v.flow("shaft", torque=-torque)
         if v.ctx.want_outputs or v.group.promoted_outputs:
             v.output("Np", Np)
-            v.output("Wp", m * np.sqrt(theta) / delta)
-            v.output("PR", at["PR"])
-            v.output("eff", at["eff"])
-            v.output("power", power)
-            v.output("torque", torque)
-            v.output("off_map_speed", at["outside_speed"])
-            v.output("off_map_line", at["outside_line"])
+            v.output("Wp", m * correction)
+            self.common_outputs(v, at, power, torque)

@@ -33,9 +33,23 @@ class _LiquidNode(Component):
         groups = group.cache.get("fluids")
         if groups is None:
             names = group.params["fluid"]
-            groups = [(fluid(name), np.flatnonzero(names == name)) for name in np.unique(names)]
+            groups = []
+            for name in np.unique(names):
+                sel = np.flatnonzero(names == name)
+                try:
+                    groups.append((fluid(name), sel))
+                except ModuleNotFoundError as exc:  # a real fluid without its optional dependency: the user's to fix
+                    raise group.error(int(sel[0]), str(exc), param="fluid",
+                                      allowed="a fluid this installation has (water needs nothing), or the "
+                                              "package the message names") from None
             group.cache["fluids"] = groups
         return groups
+
+    @classmethod
+    def validate(cls, group) -> None:
+        """The fluid models load (a real fluid's table needs CoolProp the first time): a missing optional
+        dependency is the user's to fix, located at the node's `fluid`."""
+        cls.fluid_groups(group)
 
     @classmethod
     def unknown_bounds(cls, group) -> dict:
@@ -52,12 +66,7 @@ class _LiquidNode(Component):
         """(fluid model, liquid-domain node indices) over every liquid node group, computed once."""
         found = layout.__dict__.get("_liquid_fluids")
         if found is None:
-            by_name: dict[str, list[np.ndarray]] = {}
-            for g in layout.groups:
-                if g.kind == "node" and g.domain == "liquid":
-                    for name in np.unique(g.params["fluid"]):
-                        by_name.setdefault(str(name), []).append(g.domain_nodes[g.params["fluid"] == name])
-            found = [(fluid(name), np.concatenate(parts)) for name, parts in sorted(by_name.items())]
+            found = [(fluid(name), nodes) for name, nodes in layout.domain_nodes_by("liquid", "fluid").items()]
             layout._liquid_fluids = found
         return found
 

@@ -117,6 +117,7 @@ class LiquidTank(_LiquidNode):
 
     @classmethod
     def validate(cls, group) -> None:
+        super().validate(group)
         for i, spec in enumerate(group.specs):
             ref = spec.inputs.get("p_ullage")
             if ref is not None and ref.kind == "variable":

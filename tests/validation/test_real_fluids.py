@@ -8,6 +8,7 @@ docs/fluids.md) rounded up: the test fails if the tables get worse.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -218,3 +219,23 @@ def test_registry_names_and_the_constant_liquid_guard():
     p, h = np.array([1e5, 2e5]), np.array([0.0, 1e5])
     assert not water.boiling(p, h).any() and not water.out_of_range(p, h).any()
     assert water.describe(1e5, 0.0) == "p = 0.1 MPa, T = 298.1 K"
+
+
+def test_a_real_fluid_without_coolprop_is_a_located_input_error(tmp_path):
+    """No CoolProp and no cached table: `hitecc solve` names the node's `fluid` line and the package, exit 2."""
+    net = tmp_path / "net.yaml"
+    net.write_text("format-version: 1\nnodes:\n"
+                   "  a: {domain: liquid, fluid: n-dodecane, boundary: {p: 3 bar, T: 300 K}}\n"
+                   "  b: {domain: liquid, fluid: n-dodecane, boundary: {p: 1 bar, T: 300 K}}\n"
+                   "elements:\n  pipe: {type: pipe, ports: {a: a, b: b}, length: 1 m, diameter: 1 cm}\n")
+    code = (
+        "import sys\n"
+        "sys.modules['CoolProp'] = None  # as if not installed\n"
+        "from hitecc.cli.main import main\n"
+        f"sys.exit(main(['check', {str(net)!r}]))\n"
+    )
+    env = {**os.environ, "HITECC_CACHE_DIR": str(tmp_path / "empty-cache")}
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert done.returncode == 2, done.stderr
+    assert f"{net}:3:" in done.stderr and "nodes.a.fluid" in done.stderr and "hitecc[real-fluids]" in done.stderr
+    assert "Traceback" not in done.stderr

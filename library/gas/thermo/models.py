@@ -604,5 +604,5 @@ def get_gas_model(name: str, **options) -> GasModel:
         raise InputError(f"gas model {name!r}: {exc}") from None
 
 
-__all__ = ["GAS_MODELS", "GAS_MODEL_OPTIONS", "SECTIONS", "GasModel", "NasaFrozen", "PerfectGas", "TwoGas", "get_gas_model",
-           "resolve_fuel"]
+__all__ = ["GAS_MODELS", "GAS_MODEL_OPTIONS", "SECTIONS", "GasModel", "NasaFrozen", "PerfectGas", "TwoGas",
+           "get_gas_model", "resolve_fuel"]
