@@ -29,8 +29,13 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    # the recorder process starts first, so that its imports (rerun's) overlap this process's
+    from hitecc.record import remote
+
+    remote.prestart()
+    if not remote.enabled():  # recording in this process: rerun's import, outside the timing
+        import hitecc.record.recorder  # noqa: F401
     # imports are excluded from the reported timing (the component library's too)
-    import hitecc.record.recorder  # noqa: F401
     from hitecc.errors import InputError, Location
     from hitecc.model.registry import load_library
     from hitecc.simulate import Simulation

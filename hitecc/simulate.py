@@ -216,8 +216,8 @@ class Simulation:
     def run(self, *, steady: bool = False, t_end: float | None = None, rrd: str | Path | None = None,
             progress: bool = False, output_interval: float | None = None) -> Result:
         """Trim, then (unless `steady`) integrate to t_end; record if `rrd` is given."""
-        from hitecc.record.blueprint import start_recording
         from hitecc.record.progress import Progress
+        from hitecc.record.remote import open_recording
 
         self.reset_modes()
         solver = self.network.solver
@@ -255,8 +255,8 @@ class Simulation:
                 r0 = time.perf_counter()
                 names = sampler.recorded_names
                 # default blueprint, run properties, graph mode colours and monitor limit series
-                recorder = start_recording(rrd, self.network, names, {n: sampler.units[n] for n in names},
-                                           *self._topology(), t_end=t_end, recording_name=self.network.name)
+                recorder = open_recording(rrd, self.network, names, {n: sampler.units[n] for n in names},
+                                          t_end=t_end, recording_name=self.network.name)
                 record_s += time.perf_counter() - r0
             t0 = 0.0
             y, yd = self.trim(t0)
@@ -331,14 +331,6 @@ class Simulation:
                       [m.as_dict() for m in self.monitors], self._solver_stats(istats), timing, status, error,
                       events, final, list(istats.step_sizes) if istats is not None else [], sizing,
                       design.summary(self.layout), reports)
-
-    def _topology(self):
-        """Graph vertices (nodes and elements) and port edges for the recording."""
-        net = self.network
-        vertices = [(f"nodes.{n.name}", n.name, "node") for n in net.nodes]
-        vertices += [(f"elements.{e.name}", e.name, "element") for e in net.elements]
-        edges = [(f"elements.{e.name}", f"nodes.{node}") for e in net.elements for node in e.ports.values()]
-        return vertices, edges
 
     def _solver_stats(self, istats) -> dict:
         ns = self.newton_stats

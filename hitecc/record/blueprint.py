@@ -11,15 +11,14 @@ recorded variables; nothing runs per step.
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
 from hitecc.model.domains import DOMAINS
+from hitecc.record.outline import file_sha256, run_properties  # noqa: F401  (re-exported)
 from hitecc.record.recorder import EVENTS_ENTITY, NETWORK_ENTITY, entity_path
 
 DOMAIN_TITLES = {"gaspath": "Gas path", "liquid": "Liquid / fuel", "gas": "Gas", "thermal": "Thermal",
@@ -211,35 +210,6 @@ def build_blueprint(network, variables: list[str], entities: dict[str, str] | No
                          collapse_panels=False)
 
 
-# -- run metadata ----------------------------------------------------------------
-def file_sha256(path: str | Path) -> str | None:
-    try:
-        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-    except OSError:
-        return None
-
-
-def run_properties(network, t_end: float | None = None) -> dict:
-    """Recording properties: flat values go to ``/__properties/run``; dict values become their own
-    property (``/__properties/solver``, ``/__properties/monitors``)."""
-    import hitecc
-
-    s = network.solver
-    run = {"network": str(network.file), "network_name": network.name, "hitecc_version": hitecc.__version__}
-    digest = file_sha256(network.file)
-    if digest is not None:
-        run["network_sha256"] = digest
-        run["network_file_resolved"] = str(Path(network.file).resolve())
-    solver = {"rtol": float(s.rtol), "atol": float(s.atol), "dt_min": float(s.dt_min), "dt_max": float(s.dt_max),
-              "t_end": float(s.t_end if t_end is None else t_end), "max_order": int(s.max_order)}
-    if s.output_interval is not None:
-        solver["output_interval"] = float(s.output_interval)
-    props = {**run, "solver": solver}
-    if network.monitors:
-        props["monitors"] = {m.name: m.variable for m in network.monitors}
-    return props
-
-
 # -- graph colours by mode ---------------------------------------------------------
 def mode_colour(name: str, index: int = 0) -> tuple[int, int, int]:
     """Colour of a mode state by its name (free/normal, off/unstarted, saturated, at a stop)."""
@@ -329,14 +299,15 @@ def mode_colouring(network, variables: list[str], units: dict[str, str], vertice
 
 # -- one call for the simulation ---------------------------------------------------
 def start_recording(path, network, variables: list[str], units: dict[str, str], vertices, edges, *,
-                    t_end: float | None = None, recording_name: str | None = None, **recorder_options):
-    """Open a Recorder with the default blueprint and run properties, log the graph (mode colours)
-    and the monitor limit series."""
+                    t_end: float | None = None, recording_name: str | None = None, properties: dict | None = None,
+                    **recorder_options):
+    """Open a Recorder with the default blueprint and run properties (`properties`, default
+    `run_properties(network, t_end)`), log the graph (mode colours) and the monitor limit series."""
     from hitecc.record.recorder import Recorder
 
     entities = entity_layout(network, variables)
     recorder = Recorder(path, variables, units, entities=entities, recording_name=recording_name,
-                        properties=run_properties(network, t_end),
+                        properties=run_properties(network, t_end) if properties is None else properties,
                         blueprint=build_blueprint(network, variables, entities), **recorder_options)
     try:
         recorder.log_graph(vertices, edges, colouring=mode_colouring(network, variables, units, vertices))

@@ -101,10 +101,14 @@ class Recorder:
         self._column[self._order] = np.arange(len(self._order))
         self._in_order = bool(np.all(self._order == np.arange(len(self._order))))
         self._groups: list[tuple[str, int, int]] = []
+        self._spans: list[tuple[int | None, int | None]] = []  # an entity's variables as one range, if they are
         start = 0
         for ent, members in groups.items():
             self._groups.append((ent, start, start + len(members)))
             start += len(members)
+            first, last = members[0], members[-1]
+            adjacent = last - first == len(members) - 1 and members == list(range(first, last + 1))
+            self._spans.append((first, last + 1) if adjacent else (None, None))
         n = len(self.variables)
         self.flush_every = max(1, int(flush_every))
         budget = max(_BLOCK_VALUES, _BLOCK_VALUES_PER_ENTITY * len(self._groups))
@@ -212,11 +216,7 @@ class Recorder:
         if not rows:
             return
         times = self._times[:rows].copy()
-        if self._colouring is not None:
-            self._send_colours(times, self._values[:rows][:, self._mode_cols])
-        if self._t_first is None:
-            self._t_first = float(times[0])
-        self._t_last = float(times[-1])
+        self._note_rows(times, self._values[:rows][:, self._mode_cols] if self._colouring is not None else None)
         values, self._rows = self._values, 0
         if not (background and self.background):
             self._send_block(times, values)
@@ -228,15 +228,47 @@ class Recorder:
         self._values = spare if spare is not None and spare.shape == values.shape else np.empty_like(values)
         self._spare = values  # free again once the sender is done with it
 
+    def append_rows(self, times: np.ndarray, values: np.ndarray) -> None:
+        """Send a block of output rows at once, after any rows `append` buffered; ``values`` is
+        (rows, variables), aligned with ``variables``, and is copied (the caller may reuse it)."""
+        if self._closed:
+            raise RuntimeError("Recorder is closed")
+        values = np.asarray(values, dtype=np.float64)
+        if values.ndim != 2 or values.shape[1] != self._values.shape[1] or len(values) != len(times):
+            raise ValueError(f"expected ({len(times)}, {self._values.shape[1]}) values, got {values.shape}")
+        if not len(times):
+            return
+        self._send_rows(background=False)
+        times = np.array(times, dtype=np.float64)
+        self._note_rows(times, values[:, self._order[self._mode_cols]] if self._colouring is not None else None)
+        # one copy per entity, straight from `values`: a slice where the entity's variables are
+        # adjacent (the usual case), else np.take (C-ordered; fancy indexing on columns is not)
+        self._send_entities(times, (values[:, start:stop].copy() if start is not None
+                                    else np.take(values, self._order[a:b], axis=1)
+                                    for (_, a, b), (start, stop) in zip(self._groups, self._spans, strict=True)))
+
+    def _note_rows(self, times: np.ndarray, modes: np.ndarray | None) -> None:
+        """Before rows are sent: the graph colours of their mode changes (`modes`: the rows' values
+        of the colouring's mode variables) and the recorded time span."""
+        if self._colouring is not None:
+            self._send_colours(times, modes)
+        if self._t_first is None:
+            self._t_first = float(times[0])
+        self._t_last = float(times[-1])
+
     def _send_block(self, times: np.ndarray, values: np.ndarray) -> None:
         """One ``send_columns`` per entity for ``values[:len(times)]`` (the numpy copies release
         the GIL, so on the sender thread they overlap the solver)."""
         rows = len(times)
+        # A fresh copy per send: arrow aliases numpy memory, Rerun encodes it later on its own
+        # thread, and the buffer is reused.
+        self._send_entities(times, (values[:rows, a:b].copy() for _, a, b in self._groups))
+
+    def _send_entities(self, times: np.ndarray, blocks) -> None:
+        """One ``send_columns`` per entity: `blocks` yields each entity's (rows, series) block, in
+        the order of ``_groups``, C-contiguous and not to be reused by the caller."""
         index = [rr.TimeColumn(TIMELINE, duration=to_nanos(times))]
-        for ent, a, b in self._groups:
-            # A fresh copy per send: arrow aliases numpy memory, Rerun encodes it later on its
-            # own thread, and the buffer is reused.
-            block = values[:rows, a:b].copy()
+        for (ent, _, _), block in zip(self._groups, blocks, strict=True):
             self._rec.send_columns(ent, indexes=index, columns=[scalar_rows(block)])
 
     def _wait_for_sender(self) -> None:

@@ -69,7 +69,10 @@ def test_a_badly_scaled_well_conditioned_matrix_factorises_and_solves(n, seed):
     reference = np.linalg.solve(a, b)
     # componentwise in the columns' units: the error each unknown has relative to its own scale
     assert np.max(np.abs((x - x_true) * c)) < 1e-12
-    assert np.max(np.abs((x - reference) * c)) < 1e-12
+    # numpy's unscaled LU is the less accurate of the two (1.6e-12 from x_true for n = 60 with the
+    # OpenBLAS of numpy 2.4): agreement within the sum of both errors
+    reference_error = np.max(np.abs((reference - x_true) * c))
+    assert np.max(np.abs((x - reference) * c)) < 1e-12 + reference_error
     # several right-hand sides at once
     bb = np.column_stack((b, 2.0 * b))
     xx = lu.solve(bb)
