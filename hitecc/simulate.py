@@ -169,9 +169,11 @@ class Simulation:
         s = self.network.solver
         return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter)
 
-    def trim(self, t: float = 0.0):
+    def trim(self, t: float = 0.0, lu_cache: dict | None = None):
         """Steady state from the initial guess; returns (y, yd). With a `design:` section the first trim is
-        the design point; its parameters are frozen at the solved values afterwards (off-design)."""
+        the design point; its parameters are frozen at the solved values afterwards (off-design).
+        `lu_cache` (a dict, see hitecc.solve.steady.trim) receives the last off-design trim's
+        factorisation, so that a sweep of trims from this one starts from it."""
         layout, options = self.layout, self.newton_options()
         y = self.system.initial_y
         if layout.design_active:
@@ -183,7 +185,8 @@ class Simulation:
                 layout.design_active = True
         try:
             y_design_start = y
-            y, yd = trim_system(self.system, t, y, options, self.newton_stats)
+            y, yd = trim_system(self.system, t, y, options, self.newton_stats,
+                                lu_cache=None if layout.design_active else lu_cache)
         except SolverError as exc:
             if layout.design_active:  # say whether the design set itself is singular there
                 self._explain_design_failure(exc, t, y_design_start)
@@ -191,7 +194,7 @@ class Simulation:
         if layout.design_active:
             design.freeze(layout, y)
             if self.network.design.conditions:  # off-design at the run's own inputs, from the design point
-                y, yd = trim_system(self.system, t, y, options, self.newton_stats)
+                y, yd = trim_system(self.system, t, y, options, self.newton_stats, lu_cache=lu_cache)
         return y, yd
 
     def _explain_design_failure(self, exc: SolverError, t: float, y: np.ndarray) -> None:

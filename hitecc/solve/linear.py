@@ -113,11 +113,18 @@ class Factorization:
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def solve_transposed(self, rhs: np.ndarray) -> np.ndarray | None:
+        """x with A^T x = rhs, or None where the backend has no transposed solve."""
+        return None
+
 
 class _Empty(Factorization):
     backend = "empty"
 
     def solve(self, rhs):
+        return np.array(rhs, dtype=float)
+
+    def solve_transposed(self, rhs):
         return np.array(rhs, dtype=float)
 
 
@@ -169,6 +176,11 @@ class _Dense(Factorization):
             return self._c * scipy.linalg.lu_solve(self._lu, self._r * rhs, check_finite=False)
         return self._c[:, None] * scipy.linalg.lu_solve(self._lu, self._r[:, None] * rhs, check_finite=False)
 
+    def solve_transposed(self, rhs):
+        # A = R^-1 S C^-1 with S = R A C factorised: A^T x = b is x = R S^-T C b
+        rhs = np.asarray(rhs, dtype=float)
+        return self._r * scipy.linalg.lu_solve(self._lu, self._c * rhs, trans=1, check_finite=False)
+
 
 class _SuperLU(Factorization):
     backend = "superlu"
@@ -183,6 +195,9 @@ class _SuperLU(Factorization):
     def solve(self, rhs):
         return self._lu.solve(np.asarray(rhs, dtype=float))
 
+    def solve_transposed(self, rhs):
+        return self._lu.solve(np.asarray(rhs, dtype=float), trans="T")
+
 
 class _KLU(Factorization):
     """KLU factors plus the matrix itself, for iterative refinement (KLU_REFINE, KLU_BERR)."""
@@ -195,11 +210,15 @@ class _KLU(Factorization):
         self._matrix = matrix
         self._abs = sp.csc_matrix((np.abs(matrix.data), matrix.indices, matrix.indptr), shape=matrix.shape)
 
-    def _solve(self, rhs: np.ndarray) -> np.ndarray:
+    def _solve(self, rhs: np.ndarray, trans: str = "N") -> np.ndarray:
         b = kvxopt.matrix(rhs.reshape(rhs.shape[0], -1))
         # klu.solve reads only the size and type of the matrix argument, never its values.
-        kvxopt.klu.solve(self._kmat, self._symbolic, self._numeric, b)
+        kvxopt.klu.solve(self._kmat, self._symbolic, self._numeric, b, trans=trans)
         return np.array(b).reshape(rhs.shape)
+
+    def solve_transposed(self, rhs):
+        # no refinement: the quasi-Newton update (its only user) needs no more than the factors give
+        return self._solve(np.asarray(rhs, dtype=float), "T")
 
     def solve(self, rhs):
         rhs = np.asarray(rhs, dtype=float)

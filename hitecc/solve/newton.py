@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from hitecc.errors import DomainError, SolverError
-from hitecc.solve.linear import factorize
+from hitecc.solve.linear import Factorization, factorize
 
 
 @dataclass
@@ -40,6 +40,9 @@ class NewtonOptions:
     tol: float = 1e-9
     max_iter: int = 50
     reuse_ratio: float = 0.25  # reuse the factorisation while ||F|| falls by at least this factor
+    # the same for a factorisation inherited from an earlier solve (lu_cache), which good Broyden updates
+    # improve: a slow step costs one evaluation where a new Jacobian costs its colours + 1
+    inherited_reuse_ratio: float = 0.5
     max_backtracks: int = 12
     watchdog_steps: int = 3  # non-monotone full steps allowed when the line search fails
     ptc_max_iter: int = 400
@@ -47,6 +50,57 @@ class NewtonOptions:
 
 # line-search trials with a stale factorisation (from an earlier iterate or solve) before it is refreshed
 STALE_BACKTRACKS = 2
+
+
+class _Broyden:
+    """A factorised Jacobian improved by good Broyden updates (the quasi-Newton method of NPSS and
+    most cycle codes) between refreshes: with the scaled unknowns x = z/zs and residuals f = F/rs,
+
+        H_{k+1} = H_k + (s - H_k y) s^T H_k / (s^T H_k y),    s = x_{k+1} - x_k,  y = f_{k+1} - f_k,
+
+    stored as H_k = H_0 + sum_i u_i v_i^T with H_0 the factorisation's inverse. A chord iteration with
+    a stale factorisation converges linearly (one digit per one or two iterations); the updates make it
+    superlinear at the cost of three solves per iteration, which are cheap beside an evaluation.
+    Backends without a transposed solve get no updates (the plain chord iteration)."""
+
+    MAX_UPDATES = 20
+
+    def __init__(self, lu, zs: np.ndarray, rs: np.ndarray):
+        self.lu, self.zs, self.rs = lu, zs, rs
+        self.u: list[np.ndarray] = []
+        self.v: list[np.ndarray] = []
+        self.enabled = type(lu).solve_transposed is not Factorization.solve_transposed
+
+    def step(self, r: np.ndarray) -> np.ndarray:
+        """-H F in the unscaled unknowns."""
+        if not self.u:
+            return -self.lu.solve(r)
+        return -self._apply(r / self.rs) * self.zs
+
+    def _apply(self, f: np.ndarray) -> np.ndarray:
+        out = self.lu.solve(f * self.rs) / self.zs
+        for u, v in zip(self.u, self.v, strict=True):
+            out += u * (v @ f)
+        return out
+
+    def _apply_transposed(self, x: np.ndarray) -> np.ndarray:
+        out = self.rs * self.lu.solve_transposed(x / self.zs)
+        for u, v in zip(self.u, self.v, strict=True):
+            out += v * (u @ x)
+        return out
+
+    def update(self, z_old, z_new, r_old, r_new) -> None:
+        if not self.enabled or len(self.u) >= self.MAX_UPDATES:
+            return
+        s = (z_new - z_old) / self.zs
+        Hy = self._apply((r_new - r_old) / self.rs)
+        denom = float(s @ Hy)
+        if not (np.isfinite(denom) and abs(denom) > 1e-12 * np.linalg.norm(s) * np.linalg.norm(Hy)):
+            return  # no information in this step (or a degenerate one): keep H as it is
+        v = self._apply_transposed(s)
+        if np.all(np.isfinite(v)):
+            self.u.append((s - Hy) / denom)
+            self.v.append(v)
 
 
 def _safe_eval(fun, z, stats):
@@ -113,7 +167,12 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
     if np.max(np.abs(r / rs), initial=0.0) < opt.tol:
         return z
     lu = lu_cache.get("lu") if lu_cache is not None else None  # stale: from an earlier solve
+    # an inherited factorisation gets Broyden updates (`quasi`); one made in this solve is used as it
+    # is (a chord iteration after the Newton step), so a solve that starts without one converges as
+    # Newton does, to well below the tolerance
+    quasi = _Broyden(lu, zs, rs) if lu is not None else None
     fresh = False  # is the factorisation from the current iterate?
+    was_slow = False  # did the last step with an inherited factorisation reduce ||F|| only slowly?
     watchdog = opt.watchdog_steps
     norm = _norm(r, rs)
     for _ in range(opt.max_iter):
@@ -131,7 +190,8 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
                 err = SolverError(f"singular Jacobian ({exc})", y=z)
                 err.jacobian = J
                 raise err from None
-        dz = -lu.solve(r)
+            quasi = None
+        dz = quasi.step(r) if quasi is not None else -lu.solve(r)
         if not np.all(np.isfinite(dz)):
             if not fresh:  # a stale factorisation: try one from this iterate first
                 lu = None
@@ -163,12 +223,23 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
             lam, norm_new = 1.0, _norm(r_new, rs)
         step = np.max(np.abs(z_new - z) / zs, initial=0.0)
         ratio = norm_new / norm if norm > 0 else 0.0
+        if quasi is not None:
+            quasi.update(z, z_new, r, r_new)
         z, r, norm = z_new, r_new, norm_new
         fresh = False
         if np.max(np.abs(r / rs), initial=0.0) < opt.tol and step < max(opt.tol * 1e3, 1e-6):
             return z
-        if ratio > opt.reuse_ratio or lam < 1.0:
-            lu = None
+        if quasi is None:
+            if ratio > opt.reuse_ratio or lam < 1.0:
+                lu = None
+        else:
+            # an inherited factorisation is replaced after a step that hardly helped, or a slow one that was
+            # damped or followed another slow one (one slow step is common on a quasi-Newton iteration's way
+            # to superlinear convergence)
+            slow = ratio > opt.inherited_reuse_ratio
+            if ratio > 0.9 or (slow and (was_slow or lam < 1.0)):
+                lu = None
+            was_slow = slow
     raise SolverError(f"no convergence in {opt.max_iter} iterations", y=z)
 
 

@@ -4,14 +4,16 @@ each, the recording time, and the fraction recording adds.
 
 Run:  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python tests/bench/bench_recording.py [--n 5000]
 (n capacities give 2n recorded variables: the temperatures and the conductor heat flows.)
-The first run of the process pays the imports and first-call costs; each figure is the best of
-`--repeat` runs (the default 2), so the import is not counted.
+The first run of the process pays the imports and first-call costs (and the start of the recorder
+process, hitecc.record.remote); each figure is the best of `--repeat` runs (the default 2), so
+neither is counted. HITECC_RECORDER=thread measures the in-process recorder instead.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 import time
@@ -37,9 +39,9 @@ def main() -> None:
             for mode in runs:
                 sim = Simulation.from_file(path)
                 rrd = Path(tmp) / "run.rrd" if mode == "with_rrd" else None
-                t0, c0 = time.perf_counter(), time.process_time()
+                t0, c0, r0 = time.perf_counter(), time.process_time(), recorder_cpu_s()
                 result = sim.run(rrd=rrd)
-                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0 + recorder_cpu_s() - r0
                 row = {"wall_s": wall, "cpu_s": cpu, "transient_s": result.timing.transient_s,
                        "record_s": result.timing.record_s, "outputs": len(result.times),
                        "variables": len(result.names)}
@@ -55,6 +57,20 @@ def main() -> None:
                       # all threads' CPU (the recorder's sender and Rerun's writer included): on a busy
                       # machine the wall-time fraction mostly measures the other jobs
                       "recording_adds_cpu_fraction": cpu["with_rrd"] / cpu["without_rrd"] - 1.0}, indent=2))
+
+
+def recorder_cpu_s() -> float:
+    """CPU seconds the recorder process (hitecc.record.remote) has used so far (0 without one; Linux)."""
+    from hitecc.record import remote
+
+    server = remote._server
+    if server is None or not server.alive():
+        return 0.0
+    try:
+        fields = Path(f"/proc/{server.process.pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime + stime
 
 
 def entity_count(path: Path) -> int:

@@ -35,11 +35,11 @@ def sweep_once() -> dict:
                                ["inputs.mach={constant: 2.5}", f"inputs.pla={table}"])
     system = sim.system
     evaluations = system.residual_evaluations
+    cache: dict = {}  # the off-design trim at t = 0 leaves its factorisation here for the first of the sweep
     t0 = time.perf_counter()
-    y, _ = sim.trim(0.0)
+    y, _ = sim.trim(0.0, lu_cache=cache)
     design_ms = 1e3 * (time.perf_counter() - t0)
     design_evaluations = system.residual_evaluations - evaluations
-    cache: dict = {}
     trims = []
     for k in range(1, len(PLA)):
         stats = NewtonStats()

@@ -52,6 +52,16 @@ def test_random_sparse_nonsymmetric_systems_are_solved(backend, n, seed):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("n", SIZES)
+def test_transposed_solves(backend, n):
+    """A^T x = b from the factors of A (the quasi-Newton updates of hitecc.solve.newton use it)."""
+    a = random_system(n, 5)
+    b = np.random.default_rng(6).standard_normal(n)
+    x = LinearSolver(backend=backend).refactor(a).solve_transposed(b)
+    assert relative_residual(a.T, x, b) < 1e-10
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_several_right_hand_sides_at_once(backend):
     a = random_system(80, 3)
     b = np.random.default_rng(4).standard_normal((80, 3))

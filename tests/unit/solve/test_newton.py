@@ -196,3 +196,34 @@ def test_watchdog_steps_get_newton_out_of_the_cycle():
     p = cubic()
     z = _newton(p.fun, p.jac, np.zeros(1), ONE, ONE, *FREE, NewtonOptions(), NewtonStats())
     assert z[0] == pytest.approx(-1.7692923542386314, abs=1e-9)
+
+
+def _himmelblau(z):
+    """Himmelblau's system: roots in closed form include (3, 2)."""
+    return np.array([z[0] ** 2 + z[1] - 11.0, z[0] + z[1] ** 2 - 7.0])
+
+
+def _himmelblau_jacobian(z):
+    return sp.csc_matrix([[2.0 * z[0], 1.0], [1.0, 2.0 * z[1]]])
+
+
+@pytest.mark.parametrize("updates", [True, False])
+def test_stale_factorisation_with_broyden_updates_converges_faster(updates, monkeypatch):
+    """From a factorisation of another point (an earlier solve's), the good Broyden updates make the
+    iteration superlinear: fewer iterations than the chord iteration, no new Jacobian, the same root."""
+    from hitecc.solve import newton
+    from hitecc.solve.linear import factorize
+
+    if not updates:
+        monkeypatch.setattr(newton._Broyden, "MAX_UPDATES", 0)
+    stale = {"lu": factorize(_himmelblau_jacobian(np.array([3.3, 2.3])))}
+    options = NewtonOptions(tol=1e-12, reuse_ratio=0.95, inherited_reuse_ratio=0.95)  # keep the stale one
+    z, stats = newton_solve(_himmelblau, _himmelblau_jacobian, np.array([3.2, 2.2]), np.ones(2), np.ones(2),
+                            np.full(2, -np.inf), np.full(2, np.inf), options, lu_cache=stale)
+    np.testing.assert_allclose(z, [3.0, 2.0], rtol=0, atol=1e-11)
+    assert stats.jacobians == 0
+    chord_iterations = 14  # this start: the chord iteration's count (the test without updates checks it)
+    if updates:
+        assert stats.iterations <= chord_iterations - 4
+    else:
+        assert stats.iterations == chord_iterations
