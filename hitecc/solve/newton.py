@@ -43,6 +43,7 @@ class NewtonOptions:
     # the same for a factorisation inherited from an earlier solve (lu_cache), which good Broyden updates
     # improve: a slow step costs one evaluation where a new Jacobian costs its colours + 1
     inherited_reuse_ratio: float = 0.5
+    quasi_newton: bool = True  # the Broyden updates of an inherited factorisation (else a plain chord)
     max_backtracks: int = 12
     watchdog_steps: int = 3  # non-monotone full steps allowed when the line search fails
     ptc_max_iter: int = 400
@@ -170,7 +171,7 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
     # an inherited factorisation gets Broyden updates (`quasi`); one made in this solve is used as it
     # is (a chord iteration after the Newton step), so a solve that starts without one converges as
     # Newton does, to well below the tolerance
-    quasi = _Broyden(lu, zs, rs) if lu is not None else None
+    quasi = _Broyden(lu, zs, rs) if lu is not None and opt.quasi_newton else None
     fresh = False  # is the factorisation from the current iterate?
     was_slow = False  # did the last step with an inherited factorisation reduce ||F|| only slowly?
     watchdog = opt.watchdog_steps

@@ -13,6 +13,8 @@ event whose function is already non-negative at the trimmed point.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from hitecc.errors import DomainError, SolverError
@@ -120,7 +122,10 @@ def solve_consistent(system, t: float, y: np.ndarray, yd: np.ndarray | None = No
     stats = stats if stats is not None else NewtonStats()
     use_yd = system.differential.copy()
     yd = np.where(system.differential, yd, 0.0)
-    return _solve_mixed(system, t, y.copy(), yd, use_yd, options or NewtonOptions(), stats,
+    # no Broyden updates of the integrator's factorisation: measured on the turbojet's transient, they
+    # cost 4% more evaluations (the restarts' states differ, and with them the steps that follow)
+    options = replace(options or NewtonOptions(), quasi_newton=False)
+    return _solve_mixed(system, t, y.copy(), yd, use_yd, options, stats,
                         f"consistent initialisation at t = {t:g} s", lu_cache=lu_cache, fallback=fallback)
 
 
