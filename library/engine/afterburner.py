@@ -13,6 +13,7 @@ from hitecc.model.registry import register
 
 UNLIT, LIT = 0, 1
 LOADING_T = 300.0  # K, Lefebvre's b for near-stoichiometric burning
+MARGIN_OUTPUTS = frozenset({"light_off_margin", "blowout_margin"})
 
 
 def stoichiometric_far(v) -> float:
@@ -96,23 +97,38 @@ class AfterburnerStage(Component):
         m_eps = FLOW_EPS * v["m_nominal"]
         theta = ((pa.Pt / v["Pt_ref"]) ** 1.75 * np.exp((pa.Tt - v["Tt_ref"]) / LOADING_T)
                  * v["m_ref"] / np.maximum(np.abs(m), m_eps))
-        k = -np.log(1.0 - v["eta_ref"] / v["eta_max"])
-        eta = np.where(lit, v["eta_max"] * (1.0 - np.exp(-k * theta)), 0.0)
+        eta = np.where(lit, v["eta_max"] * (1.0 - np.exp(-self.efficiency_rate(v) * theta)), 0.0)
         lhv, _ = combustor(v, m, w, m_eps, np.where(lit, v["dPqP_lit"], v["dPqP_unlit"]), eta)
-        far_local = local_far(v, m, w)
-        light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
-                                          pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,
-                                          1.0 - far_local / v["far_rich"]])
-        blow_margin = np.maximum(v["far_blowout"] / np.maximum(far_local, 1e-12) - 1.0,
-                                 v["Pt_blowout"] / pa.Pt - 1.0)
-        v.event("light_off", np.where(lit, -1.0, light_margin))
-        v.event("blow_out", np.where(lit, blow_margin, -1.0))
+        # the light-off and blow-out margins feed only the events and the outputs: a Newton
+        # evaluation that wants neither skips them (and the local fuel-air ratio they need)
+        promoted = v.group.promoted_outputs
+        margins = v.ctx.events is not None or v.ctx.want_outputs or bool(promoted & MARGIN_OUTPUTS)
+        if margins or "far_local" in promoted:
+            far_local = local_far(v, m, w)
+            v.output("far_local", far_local)
+        if margins:
+            light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
+                                              pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,
+                                              1.0 - far_local / v["far_rich"]])
+            blow_margin = np.maximum(v["far_blowout"] / np.maximum(far_local, 1e-12) - 1.0,
+                                     v["Pt_blowout"] / pa.Pt - 1.0)
+            v.event("light_off", np.where(lit, -1.0, light_margin))
+            v.event("blow_out", np.where(lit, blow_margin, -1.0))
+            v.output("light_off_margin", light_margin)
+            v.output("blowout_margin", blow_margin)
         v.output("lit", lit.astype(float))
         v.output("eta", eta)
-        v.output("far_local", far_local)
         v.output("heat_release", eta * w * lhv)
-        v.output("light_off_margin", light_margin)
-        v.output("blowout_margin", blow_margin)
+
+    @staticmethod
+    def efficiency_rate(v) -> np.ndarray:
+        """k = -ln(1 - eta_ref/eta_max), kept per group while no design point varies the parameters."""
+        k = v.group.cache.get("efficiency_rate")
+        if k is None:
+            k = -np.log(1.0 - v["eta_ref"] / v["eta_max"])
+            if v.params_fixed:
+                v.group.cache["efficiency_rate"] = k
+        return k
 
     def event_action(self, name: str, index: int, state) -> None:
         state.mode[index] = LIT if name == "light_off" else UNLIT

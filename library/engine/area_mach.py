@@ -185,19 +185,29 @@ class Isentrope:
 
     def _guess(self, area_ratio, u_target, branch):
         """ln T of the perfect gas at gamma(T*): near sonic from the slope of u, else by fixed-point
-        iteration of eq. 5.20 (contracting on each branch away from M = 1)."""
+        iteration of eq. 5.20 (contracting on each branch away from M = 1). The gamma factors are
+        formed once, outside the iteration (the same numbers), and a branch of the guess that no point
+        takes is not computed (numpy's per-call overhead is the cost on one or two points)."""
         g = self.gamma_sonic
-        near_sonic = self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0)))
-        e = (g + 1.0) / (2.0 * (g - 1.0))
         ar = np.maximum(area_ratio, 1.0)
+        near = ar < 1.1
+        if near.all():
+            return np.log(self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0))))
+        e = (g + 1.0) / (2.0 * (g - 1.0))
         M = np.full(ar.shape, 0.3 if branch == SUBSONIC else 2.5)
-        for _ in range(6):
-            if branch == SUBSONIC:
-                M = (2.0 / (g + 1.0) * (1.0 + 0.5 * (g - 1.0) * M * M)) ** e / ar
-            else:
-                M = np.sqrt(np.maximum(2.0 / (g - 1.0) * (0.5 * (g + 1.0) * (ar * M) ** (1.0 / e) - 1.0), 1.0))
+        if branch == SUBSONIC:
+            a, b = 2.0 / (g + 1.0), 0.5 * (g - 1.0)
+            for _ in range(6):
+                M = (a * (1.0 + b * M * M)) ** e / ar
+        else:
+            a, b, inv_e = 2.0 / (g - 1.0), 0.5 * (g + 1.0), 1.0 / e
+            for _ in range(6):
+                M = np.sqrt(np.maximum(a * (b * (ar * M) ** inv_e - 1.0), 1.0))
         far_from_sonic = self.T_sonic * 0.5 * (g + 1.0) / (1.0 + 0.5 * (g - 1.0) * M * M)
-        return np.log(np.where(ar < 1.1, near_sonic, far_from_sonic))
+        if not near.any():
+            return np.log(far_from_sonic)
+        near_sonic = self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0)))
+        return np.log(np.where(near, near_sonic, far_from_sonic))
 
     def at_area_ratio(self, area_ratio, branch: str) -> IsentropicState:
         """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic").
@@ -206,8 +216,10 @@ class Isentrope:
         ln(rho V) - ln pt), so it is memoised on their exact bytes like the sonic state.
         """
         check_branch(branch)
-        area_ratio = np.broadcast_to(_f(area_ratio), self.Tt.shape)
-        if np.any(~(area_ratio >= 1.0 - 1e-12)):
+        area_ratio = _f(area_ratio)
+        if area_ratio.shape != self.Tt.shape:
+            area_ratio = np.broadcast_to(area_ratio, self.Tt.shape)
+        if not (area_ratio >= 1.0 - 1e-12).all():
             raise InputError(f"area ratio A/A* = {np.min(area_ratio):.6g} is below 1 (no isentropic state)",
                              allowed="A/A* >= 1")
         key = (self.gas, key_of(self.Tt), key_of(self.far), key_of(area_ratio), branch)
@@ -280,8 +292,8 @@ def _newton_in_bracket(residual, x0, lo, hi):
             x = np.where(outside, 0.5 * (x + np.where(x_new >= hi, hi, lo)), x_new)
             last = None
             continue
-        size = float(np.max(np.abs(step)))
-        tol = ROOT_TOL * (1.0 + float(np.max(np.abs(x))))
+        size = float(np.abs(step).max())
+        tol = ROOT_TOL * (1.0 + float(np.abs(x).max()))
         if size <= tol or last is not None and last > 0.0 and size * size * size / (last * last) <= tol:
             return x_new
         x, last = x_new, size

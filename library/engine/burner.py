@@ -7,9 +7,9 @@ import numpy as np
 from hitecc.library.engine.fuel import (
     FUEL_FLUIDS,
     formation_enthalpy,
+    fuel_port_reference,
     lower_heating_value,
     port_fluids,
-    sensible_reference,
 )
 from hitecc.library.engine.gas import is_sensible, network_gas
 from hitecc.library.engine.transport import FLOW_EPS, carry, pressure_loss
@@ -28,7 +28,7 @@ def fuel_enthalpy(v, w_fuel_port: str = "fuel") -> tuple[np.ndarray, np.ndarray]
     fuel = model.fuel.key
     _check_fluids(v, fuel)
     fp = v.port(w_fuel_port)
-    h_ref = sensible_reference(layout, fp.node_index, fp.p)
+    h_ref = fuel_port_reference(v, w_fuel_port)
     return formation_enthalpy(fuel) + fp.h - h_ref, np.full(v.n, lower_heating_value(model.name, fuel))
 
 

@@ -120,9 +120,25 @@ class RamInlet(Component):
     def evaluate(self, v) -> None:
         m = v["m_dot"]
         m_eps = FLOW_EPS * v["m_nominal"]
-        eta_r = np.where(v["ram_law"] == "none", 1.0, ram_recovery(np.maximum(v["mach"], 0.0)))
-        eta = eta_r * v["pi_d"]
+        eta = self.recovery(v)
         v.residual("recovery", pressure_loss(v, m, m_eps, 1.0 - eta))
         pass_through(v, m, m_eps)
         v.output("recovery", eta)
         v.output("ram_drag", m * v["V0"])
+
+    @staticmethod
+    def recovery(v) -> np.ndarray:
+        """eta_r pi_d per instance. The flight Mach number moves with time only (not with the Newton
+        iterates), and the law costs some twenty numpy calls: with the parameters fixed, the last
+        value is kept per group, keyed on the exact bytes of mach."""
+        mach = v["mach"]
+        key = mach.tobytes()
+        memo = v.group.cache.get("recovery")
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        eta_r = np.where(v["ram_law"] == "none", 1.0, ram_recovery(np.maximum(mach, 0.0)))
+        eta = eta_r * v["pi_d"]
+        if v.params_fixed:
+            eta.flags.writeable = False
+            v.group.cache["recovery"] = (key, eta)
+        return eta

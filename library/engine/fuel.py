@@ -86,3 +86,34 @@ def sensible_reference(layout, nodes: np.ndarray, p: np.ndarray) -> np.ndarray:
             h = _reference_memo.put(key, (model, np.asarray(model.h_from_T(p_pos, T_REF), dtype=float)))
         out[pos] = h[1]
     return out
+
+
+def fuel_port_nodes(layout, port: str = "fuel") -> np.ndarray | None:
+    """The liquid nodes on the `port` ports of every group of the layout (sorted, unique), or None if
+    one of them has no pressure unknown (computed once per layout)."""
+    known = layout.__dict__.setdefault("_fuel_port_nodes", {})
+    if port not in known:
+        nodes = np.unique(np.concatenate([g.port_nodes[port] for g in layout.groups
+                                          if g.port_domain.get(port) == "liquid"]).astype(int))
+        p_idx = layout.across_idx["liquid"].get("p")
+        known[port] = nodes if p_idx is not None and (p_idx[nodes] >= 0).all() else None
+    return known[port]
+
+
+def fuel_port_reference(v, port: str = "fuel") -> np.ndarray:
+    """sensible_reference at the nodes on the group's `port`, from one table call for the fuel nodes of
+    every burner-type group of the network at once. The afterburner stages and the main burner are
+    separate groups, each with its own fuel node; in a full evaluation the second group finds the
+    first one's result in the memo (all the pressures are the same bytes), so the evaluation pays
+    one table call, whose cost is per call, not per point. A point's value does not depend on the
+    other points of the call (h_from_T is elementwise), so the numbers are those of the group alone."""
+    layout = v.ctx.layout
+    fp = v.port(port)
+    nodes = fuel_port_nodes(layout, port)
+    if nodes is None:
+        return sensible_reference(layout, fp.node_index, fp.p)
+    pos = v.group.cache.get(("fuel_port_pos", port))
+    if pos is None:
+        pos = v.group.cache[("fuel_port_pos", port)] = np.searchsorted(nodes, fp.node_index)
+    p = v.ctx.y[layout.across_idx["liquid"]["p"][nodes]]
+    return sensible_reference(layout, nodes, p)[pos]

@@ -91,9 +91,9 @@ def _map_values(smap: ScaledMap, speed: np.ndarray, line: np.ndarray) -> tuple[n
     key = (smap, key_of(speed), key_of(line))
     found = _map_memo.get(key)
     if found is None:
-        at = smap.evaluate(speed, line)
-        found = tuple(np.array(np.broadcast_to(x, speed.shape), dtype=float)
-                      for x in (at[smap.map.flow_name], at["PR"], at["eff"], at.outside_speed, at.outside_line))
+        found = smap.values(np.asarray(speed, dtype=float), np.asarray(line, dtype=float))
+        for x in found:
+            x.flags.writeable = False  # shared by the evaluations that hit this entry
         _map_memo.put(key, found)
     return found
 

@@ -162,7 +162,11 @@ class CDNozzle(Component):
     def evaluate(self, v) -> None:
         pa, pb = v.port("a"), v.port("b")
         A8 = v["throat_area"]
-        ideal = v["expansion"] == "ideal"
+        ideal = v.group.cache.get("ideal")
+        if ideal is None:
+            ideal = v["expansion"] == "ideal"
+            if v.params_fixed:  # a string comparison per call otherwise
+                v.group.cache["ideal"] = ideal
         A9 = np.where(ideal, A8, np.maximum(v["exit_area"], A8))
         Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.maximum(pa.far, 0.0), pb.Pt
         m_un, m_ch = np.empty(v.n), np.empty(v.n)

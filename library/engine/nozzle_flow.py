@@ -141,6 +141,8 @@ def regime_boundaries(gas, Tt, far, area_ratio, Pt=1.0e5) -> RegimeBoundaries:
 
 
 def _check_inputs(Pt, Tt, A8, A9, p0):
+    if ((Pt > 0.0) & (Tt > 0.0) & (A8 > 0.0) & (p0 > 0.0) & (A9 >= A8 * (1.0 - AREA_TOL))).all():
+        return  # the usual case, in one pass (NaN fails it: the loop below names the culprit)
     for name, value in (("Pt", Pt), ("Tt", Tt), ("A8", A8), ("p0", p0)):
         if np.any(~(value > 0.0)):
             raise InputError(f"nozzle: {name} must be positive (got {np.min(value):g})", allowed=f"{name} > 0")

@@ -146,6 +146,22 @@ class HermiteGrid:
         shape = x.shape
         x = x.ravel()
         y = y.ravel()
+        f, f_x, f_y, f_xy, dx, dy = self._corner_values(x, y)
+        value = f + f_x * dx + f_y * dy + f_xy * dx * dy
+        grad_x = f_x + f_xy * dy
+        grad_y = f_y + f_xy * dx
+        k = self.coef.shape[0]
+        return GridValues(value.reshape((k,) + shape), grad_x.reshape((k,) + shape),
+                          grad_y.reshape((k,) + shape), dx.reshape(shape), dy.reshape(shape))
+
+    def values(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(f, outside_x, outside_y) of __call__ without the gradients, for 1-d float arrays x and y of
+        one shape (a kernel that reads the values only; the same numbers, in fewer numpy calls)."""
+        f, f_x, f_y, f_xy, dx, dy = self._corner_values(x, y)
+        return f + f_x * dx + f_y * dy + f_xy * dx * dy, dx, dy
+
+    def _corner_values(self, x, y):
+        """(f, f_x, f_y, f_xy) at the clamped points (k, n) and the distances (dx, dy) beyond the grid."""
         # np.minimum/np.maximum: np.clip's Python wrapper dominates single-point calls
         xc = np.minimum(np.maximum(x, self.x[0]), self.x[-1])
         yc = np.minimum(np.maximum(y, self.y[0]), self.y[-1])
@@ -165,11 +181,4 @@ class HermiteGrid:
         f_x = np.sum(a_u * dtp, axis=-1) / hx
         f_y = np.sum(a_du * tp, axis=-1) / hy
         f_xy = np.sum(a_du * dtp, axis=-1) / (hx * hy)
-        dx = x - xc
-        dy = y - yc
-        value = f + f_x * dx + f_y * dy + f_xy * dx * dy
-        grad_x = f_x + f_xy * dy
-        grad_y = f_y + f_xy * dx
-        k = self.coef.shape[0]
-        return GridValues(value.reshape((k,) + shape), grad_x.reshape((k,) + shape),
-                          grad_y.reshape((k,) + shape), dx.reshape(shape), dy.reshape(shape))
+        return f, f_x, f_y, f_xy, x - xc, y - yc

@@ -101,5 +101,10 @@ class PerformanceMap:
                          d_line=dict(zip(names, g.f_y, strict=True)),
                          outside_speed=g.outside_x, outside_line=g.outside_y)
 
+    def values(self, speed: np.ndarray, line: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(tables (one row per name of TABLES[kind]), outside_speed, outside_line) at 1-d float arrays
+        of one shape: `evaluate` without the derivatives (HermiteGrid.values)."""
+        return self._grid.values(speed, line)
+
     def contains(self, speed: float, line: float) -> bool:
         return bool(self.speed[0] <= speed <= self.speed[-1] and self.line[0] <= line <= self.line[-1])

@@ -108,6 +108,20 @@ class ScaledMap:
         return MapValues(raw.map_name, raw.line_axis, values, d_speed, d_line, raw.outside_speed * s.s_Nc,
                          raw.outside_line)
 
+    def values(self, Nc: np.ndarray, line: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(flow, PR, eff, outside_speed, outside_line) of `evaluate`, the same numbers without the
+        derivatives, for 1-d float arrays Nc and line of one shape (a kernel's map read)."""
+        s = self.scalars
+        tables, outside_speed, outside_line = self.map.values(Nc / s.s_Nc, line)
+        flow = s.s_Wc * tables[0] + 0.0
+        if self.map.kind == "turbine":  # tables (Wp, eff); PR is the scaled line coordinate
+            eff = s.s_eff * tables[1] + 0.0
+            PR = 1.0 + s.s_PR * (line - 1.0)
+        else:  # (Wc, PR, eff)
+            PR = s.s_PR * tables[1] + (1.0 - s.s_PR)
+            eff = s.s_eff * tables[2] + 0.0
+        return flow, PR, eff, outside_speed * s.s_Nc, outside_line
+
     def surge_line(self, Nc=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Nc, Wc, PR) on the surge R-line, scaled; by default at the map's speed lines."""
         if self.map.kind != "compressor":
