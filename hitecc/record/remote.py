@@ -15,7 +15,9 @@ Protocol (one long-lived process per solver process, over a duplex pipe; recordi
     recorder -> solver   ("free", slot)             block `slot` is copied out: reuse it
                          ("done", error or None)    the file is complete
 
-The two shared blocks live in a memory-mapped file (in /dev/shm where there is one). If the solver
+The shared blocks (a ring of SLOTS) live in a memory-mapped file (in /dev/shm where there is one):
+the solver runs up to SLOTS blocks ahead of the recorder process, which covers the recorder's own
+start of a recording (its entity layout and blueprint, 50-100 ms for 1e4 variables). If the solver
 process dies the recorder process reads end-of-file and closes the recording: what was sent is
 written. `HITECC_RECORDER=thread` records in the solver's own process instead (hitecc.record.
 recorder's sender thread), as does a failure to start the process.
@@ -26,11 +28,13 @@ from __future__ import annotations
 import atexit
 import mmap
 import os
+import queue
 import signal
 import socket
 import subprocess
 import sys
 import tempfile
+import threading
 from multiprocessing.connection import Connection
 from pathlib import Path
 
@@ -39,8 +43,9 @@ import numpy as np
 from hitecc.record.outline import network_topology, outline, run_properties
 
 ENV = "HITECC_RECORDER"  # "process" (the default) or "thread"
-BLOCK_VALUES = 1_000_000  # values per shared block: the sends stay large, the memory small (8 MB)
+BLOCK_VALUES = 250_000  # values per shared block (2 MB): sends of many rows, a small ring
 MAX_BLOCK_ROWS = 2000
+SLOTS = 16  # blocks in the ring: 32 MB at most (Docker's default /dev/shm is 64 MB; a full one: in-process)
 
 
 class RecorderError(RuntimeError):
@@ -75,7 +80,7 @@ class _Server:
         return self.process.poll() is None
 
     def blocks(self, shape: tuple[int, int, int]) -> np.ndarray:
-        """The shared blocks, (2, rows, variables) float64. One file for all the recordings, grown when
+        """The shared blocks, (SLOTS, rows, variables) float64. One file for all the recordings, grown when
         one needs more: pages once written stay mapped, so later recordings take no page faults."""
         size = 8 * int(np.prod(shape))
         if self._map is None or len(self._map) < size:
@@ -136,12 +141,12 @@ class RemoteRecorder:
         self.path = Path(path)
         self.block_rows = max(1, min(MAX_BLOCK_ROWS, BLOCK_VALUES // max(n_variables, 1)))
         self._n = n_variables
-        shape = (2, self.block_rows, max(n_variables, 1))
+        shape = (SLOTS, self.block_rows, max(n_variables, 1))
         self._server = server()
         self._blocks = self._server.blocks(shape)
         self._times = np.empty(self.block_rows)
         self._slot, self._rows = 0, 0
-        self._busy = [False, False]
+        self._busy = [False] * SLOTS
         self._closed = False
         self._error: str | None = None
         self._send(("open", {**request, "buffer": self._server.buffer_path, "shape": shape}))
@@ -173,13 +178,13 @@ class RemoteRecorder:
         self._rows += 1
         if self._rows == self.block_rows:
             self._ship()
-            while self._busy[self._slot]:  # the recorder is a block behind: wait for it
+            while self._busy[self._slot]:  # the recorder is a whole ring behind: wait for it
                 self._receive()
 
     def _ship(self) -> None:
         self._send(("rows", self._slot, self._rows, self._times[: self._rows].copy()))
         self._busy[self._slot] = True
-        self._slot, self._rows = 1 - self._slot, 0
+        self._slot, self._rows = (self._slot + 1) % SLOTS, 0
 
     def event(self, t: float, text: str, level: str = "INFO") -> None:
         if self._closed:
@@ -294,16 +299,34 @@ class _Session:
 def serve(conn) -> None:
     """The recorder process's loop (see the module docstring)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the solver's to handle: it closes the file
+    # A reader thread takes the solver's messages from the start: its first request (the outline of a
+    # large network, more than a socket buffer holds) must not wait for this process's imports.
+    inbox: queue.SimpleQueue = queue.SimpleQueue()
+
+    def read() -> None:
+        while True:
+            try:
+                inbox.put(conn.recv())
+            except (EOFError, OSError):
+                inbox.put(None)
+                return
+
+    threading.Thread(target=read, name="hitecc-recorder-reader", daemon=True).start()
     from hitecc.model.registry import load_library
     from hitecc.record import blueprint  # noqa: F401  (rerun's import, before the first request)
+
+    def reply(message) -> None:
+        try:
+            conn.send(message)
+        except OSError:  # the solver is gone: the messages it sent are still to be recorded
+            pass
 
     load_library()  # the registry: the port domains of elements without connections
     session: _Session | None = None
     buffer_path = None
     while True:
-        try:
-            message = conn.recv()
-        except (EOFError, OSError):  # the solver is gone: keep what it sent, remove its buffer file
+        message = inbox.get()
+        if message is None:  # the solver is gone: keep what it sent, remove its buffer file
             if session is not None:
                 session.close()
             if buffer_path is not None:
@@ -317,11 +340,11 @@ def serve(conn) -> None:
             buffer_path = message[1]["buffer"]
         elif kind == "rows":
             session.rows(message[1], message[2], message[3])
-            conn.send(("free", message[1]))
+            reply(("free", message[1]))
         elif kind == "event":
             session.event(message[1], message[2], message[3])
         elif kind == "close":
-            conn.send(("done", session.close() if session is not None else None))
+            reply(("done", session.close() if session is not None else None))
             session = None
 
 
