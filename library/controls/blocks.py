@@ -9,6 +9,8 @@ exactly its limit in the `high`/`low` modes and exactly kp e + I in `free`.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from hitecc.assembly.schedules import Schedule
@@ -78,24 +80,52 @@ class PI(Block):
         u_raw = kp * e + v["I"]
         lo, hi = v["out_min"], v["out_max"]
         mode = v.mode
-        target = np.where(mode == HIGH, hi, np.where(mode == LOW, lo, u_raw))
+        free = not mode.any()  # every loop free (FREE = 0), the usual case: no mode selection to do
+        target = u_raw if free else np.where(mode == HIGH, hi, np.where(mode == LOW, lo, u_raw))
         u = v["u"]
         v.residual("output", u - target)
-        ratio = np.abs(kp) / np.maximum(np.abs(ki), 1e-300)
-        tt = np.where(v["tt"] > 0, v["tt"], np.where(ratio > 0, ratio, 1.0))  # 1 s if kp = 0
+        tt = self._tracking_time(v, kp, ki)
         track = v["track"]
         applied = np.where(np.isnan(track), u, track)
         v.residual("integrator", v.der("I") - ki * e - (applied - u_raw) / tt)
         v.output("error", e)
         if v.ctx.events is None:  # an evaluation that keeps no event values (a Jacobian column, recording)
             return
-        # A small hysteresis (HYSTERESIS of the output range) between saturating and releasing: with
-        # the error hovering at zero next to a limit (a valve asked for zero flow) the two events
-        # would otherwise fire back and forth at one instant.
-        band = np.where(np.isfinite(hi - lo), HYSTERESIS * (hi - lo), 0.0)
+        band = self._band(v, lo, hi)
+        if free:  # the same numbers as the general expressions below with every mode FREE
+            v.event("to_high", u_raw - hi - band)
+            v.event("to_low", lo - u_raw - band)
+            v.event("release", np.full(v.n, -1.0))
+            return
         v.event("to_high", np.where(mode == FREE, u_raw - hi - band, -1.0))
         v.event("to_low", np.where(mode == FREE, lo - u_raw - band, -1.0))
         v.event("release", np.where(mode == HIGH, hi - u_raw, np.where(mode == LOW, u_raw - lo, -1.0)))
+
+    @staticmethod
+    def _tracking_time(v, kp, ki) -> np.ndarray:
+        """tt: the parameter, else kp/ki (1 s if kp = 0). Gains are mostly constants: with the
+        parameters fixed the last value is kept per group, keyed on the exact bytes of kp and ki."""
+        key = (kp.tobytes(), ki.tobytes())
+        memo = v.group.cache.get("tracking_time")
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        ratio = np.abs(kp) / np.maximum(np.abs(ki), 1e-300)
+        tt = np.where(v["tt"] > 0, v["tt"], np.where(ratio > 0, ratio, 1.0))  # 1 s if kp = 0
+        if v.params_fixed:
+            v.group.cache["tracking_time"] = (key, tt)
+        return tt
+
+    @staticmethod
+    def _band(v, lo, hi) -> np.ndarray:
+        """The events' hysteresis. A small one (HYSTERESIS of the output range) between saturating and
+        releasing: with the error hovering at zero next to a limit (a valve asked for zero flow) the
+        two events would otherwise fire back and forth at one instant. From the parameters alone."""
+        band = v.group.cache.get("hysteresis_band")
+        if band is None:
+            band = np.where(np.isfinite(hi - lo), HYSTERESIS * (hi - lo), 0.0)
+            if v.params_fixed:
+                v.group.cache["hysteresis_band"] = band
+        return band
 
     def event_action(self, name: str, index: int, state) -> None:
         state.mode[index] = {"to_high": HIGH, "to_low": LOW, "release": FREE}[name]
@@ -212,6 +242,24 @@ MAX_BREAKPOINTS = 64  # of a linear table-1d, whose interval is its mode
 TABLE_HYSTERESIS = 1e-9  # of the table's x span: a linear table changes interval this far past a breakpoint
 
 
+class _ModeConstants(NamedTuple):
+    """A linear table's constants at its modes (Table1D._mode_constants): the segment x0, y0,
+    dy = y1 - y0, dx = x1 - x0 of each interval; clamped (below, values[0], above, values[-1]) where
+    an instance is outside x, None if none is; the breakpoints x[m] and x[m-1] the events watch, the
+    hysteresis band, and which instances have an up and a down event."""
+
+    x0: np.ndarray
+    y0: np.ndarray
+    dy: np.ndarray
+    dx: np.ndarray
+    clamped: tuple | None
+    x_up: np.ndarray
+    x_down: np.ndarray
+    band: np.ndarray
+    has_up: np.ndarray
+    has_down: np.ndarray
+
+
 def _breakpoints_at_or_below(x: np.ndarray, u: float) -> int:
     return int(np.searchsorted(x, u, side="right"))
 
@@ -280,23 +328,42 @@ class Table1D(Block):
         xs, ys, slopes, lengths, linear = self._tables(v.group)
         u = v["u"]
         if linear.all():
-            law = self._linear_in_mode(v, xs, ys, lengths, u)
+            law = self._linear_in_mode(v, xs, ys, lengths, linear, u)
         elif not linear.any():
             law = self._pchip(v, xs, ys, slopes, lengths, u)
         else:
-            law = np.where(linear, self._linear_in_mode(v, xs, ys, lengths, u),
+            law = np.where(linear, self._linear_in_mode(v, xs, ys, lengths, linear, u),
                            self._pchip(v, xs, ys, slopes, lengths, u))
         v.residual("table", v["y"] - law)
         if v.ctx.events is None or not linear.any():
             return
-        rows = np.arange(v.n)
-        band = TABLE_HYSTERESIS * (xs[rows, lengths - 1] - xs[rows, 0])
-        m = v.mode
-        up = np.minimum(m, lengths - 1)
-        down = np.maximum(m - 1, 0)
-        v.event("up", np.where(linear & (m < lengths), u - xs[rows, up] - band, -1.0))
-        v.event("down", np.where(linear & (m > 0), xs[rows, down] - u - band, -1.0))
+        c = self._mode_constants(v, xs, ys, lengths, linear)
+        v.event("up", np.where(c.has_up, u - c.x_up - c.band, -1.0))
+        v.event("down", np.where(c.has_down, c.x_down - u - c.band, -1.0))
         v.group.cache["table_u"] = np.array(u, dtype=float)  # where the next event action finds u
+
+    @staticmethod
+    def _mode_constants(v, xs, ys, lengths, linear) -> _ModeConstants:
+        """What the linear law and the events take from the tables at the current modes (intervals), a
+        function of the modes and the parameters only: with the parameters fixed, kept per group for
+        the last modes (their exact bytes), which change only at events."""
+        m = v.mode
+        key = m.tobytes()
+        memo = v.group.cache.get("mode_constants")
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        rows = np.arange(v.n)
+        k = np.clip(m - 1, 0, lengths - 2)  # the segment x[k]..x[k+1] of an inner interval
+        x0, x1 = xs[rows, k], xs[rows, k + 1]
+        y0, y1 = ys[rows, k], ys[rows, k + 1]
+        below, above = m <= 0, m >= lengths
+        clamped = (below, ys[rows, 0], above, ys[rows, lengths - 1]) if (below | above).any() else None
+        found = _ModeConstants(x0, y0, y1 - y0, x1 - x0, clamped, xs[rows, np.minimum(m, lengths - 1)],
+                               xs[rows, np.maximum(m - 1, 0)], TABLE_HYSTERESIS * (xs[rows, lengths - 1] - xs[rows, 0]),
+                               linear & (m < lengths), linear & (m > 0))
+        if v.params_fixed:
+            v.group.cache["mode_constants"] = (key, found)
+        return found
 
     @staticmethod
     def _pchip(v, xs, ys, slopes, lengths, u) -> np.ndarray:
@@ -313,15 +380,14 @@ class Table1D(Block):
                 + y1 * (-2 * s**3 + 3 * s**2) + d1 * (s**3 - s**2))
 
     @staticmethod
-    def _linear_in_mode(v, xs, ys, lengths, u) -> np.ndarray:
+    def _linear_in_mode(v, xs, ys, lengths, linear, u) -> np.ndarray:
         """The linear law of each instance's interval (its mode), extended linearly beyond the interval."""
-        rows = np.arange(v.n)
-        m = v.mode
-        k = np.clip(m - 1, 0, lengths - 2)  # the segment x[k]..x[k+1] of an inner interval
-        x0, x1 = xs[rows, k], xs[rows, k + 1]
-        y0, y1 = ys[rows, k], ys[rows, k + 1]
-        inner = y0 + (y1 - y0) * (u - x0) / (x1 - x0)
-        return np.where(m <= 0, ys[rows, 0], np.where(m >= lengths, ys[rows, lengths - 1], inner))
+        c = Table1D._mode_constants(v, xs, ys, lengths, linear)
+        inner = c.y0 + c.dy * (u - c.x0) / c.dx
+        if c.clamped is None:  # every instance inside the table
+            return inner
+        below, y_first, above, y_last = c.clamped
+        return np.where(below, y_first, np.where(above, y_last, inner))
 
     def event_action(self, name: str, index: int, state) -> None:
         """Move to the interval holding u (as the last event evaluation saw it), at least one interval

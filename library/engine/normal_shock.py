@@ -60,8 +60,9 @@ def normal_shock(gas, T1, p1, M1, far=0.0) -> ShockJump:
     check_frozen(gas)
     T1, p1, M1 = (np.array(a, dtype=float) for a in np.broadcast_arrays(_f(T1), _f(p1), _f(M1)))
     far = far if np.ndim(far) == 0 else np.broadcast_to(_f(far), T1.shape)
-    V1 = M1 * np.sqrt(gas.gamma(T1, far) * gas.R(T1, far) * T1)
-    return _out_jump(shock_from_upstream(gas, far, T1, p1, V1))
+    g1 = gas.gamma(T1, far)
+    V1 = M1 * np.sqrt(g1 * gas.R(T1, far) * T1)
+    return _out_jump(shock_from_upstream(gas, far, T1, p1, V1, gamma1=g1))
 
 
 GAUSS_SWITCH = 1e-3  # |T2 - T1| / T1 below which cp_mean is the Gauss-Legendre mean
@@ -88,29 +89,38 @@ def _mean_cp(gas, far, T1, T2, h1, h2):
     return np.where(small, _gauss_cp(gas, far, T1, T2), secant)
 
 
-def shock_from_upstream(gas, far, T1, p1, V1) -> ShockJump:
-    """The jump from the upstream static state (T1, p1) at velocity V1 (arrays of one shape)."""
-    R, g1 = gas.R(T1, far), gas.gamma(T1, far)
+def shock_from_upstream(gas, far, T1, p1, V1, gamma1=None) -> ShockJump:
+    """The jump from the upstream static state (T1, p1) at velocity V1 (arrays of one shape); gamma1:
+    gas.gamma(T1, far) if the caller has it (normal_shock: one property call less)."""
+    R = gas.R(T1, far)
+    g1 = gas.gamma(T1, far) if gamma1 is None else gamma1
     M1 = V1 / np.sqrt(g1 * R * T1)
     rho1 = p1 / (R * T1)
     G = rho1 * V1
     shocked = M1 > 1.0
     h1 = gas.h(T1, far)
 
+    # the products the iteration reuses, formed once in the order the expressions below evaluate them
+    GV1, rho1R, half_V1sq = G * V1, rho1 * R, 0.5 * V1 * V1
+    all_shocked = bool(shocked.all())  # np.where(shocked, F, 0) is F itself
+
     def state(X):
-        return T1 + (1.0 - X) * (G * V1 * X - p1) / (rho1 * R)
+        return T1 + (1.0 - X) * (GV1 * X - p1) / rho1R
 
     def residual(X):
-        T2 = state(X)
+        excess = GV1 * X - p1
+        T2 = T1 + (1.0 - X) * excess / rho1R  # state(X)
         h2, cp2, _ = gas.h_cp_R(T2, far)  # one property call per iteration
         cp_mean = _mean_cp(gas, far, T1, T2, h1, h2)
-        work = (G * V1 * X - p1) / (rho1 * R)  # (T2 - T1) / (1 - X)
-        F = cp_mean * work - 0.5 * V1 * V1 * (1.0 + X)
+        work = excess / rho1R  # (T2 - T1) / (1 - X)
+        F = cp_mean * work - half_V1sq * (1.0 + X)
         dT = T2 - T1
         with np.errstate(divide="ignore", invalid="ignore"):  # d cp_mean / d T2, 0 where T2 = T1
             dcp_dT2 = np.where(dT != 0.0, (cp2 - cp_mean) / np.where(dT != 0.0, dT, 1.0), 0.0)
-        dT2_dX = (-(G * V1 * X - p1) + (1.0 - X) * G * V1) / (rho1 * R)
-        slope = dcp_dT2 * dT2_dX * work + cp_mean * G * V1 / (rho1 * R) - 0.5 * V1 * V1
+        dT2_dX = (-excess + (1.0 - X) * G * V1) / rho1R
+        slope = dcp_dT2 * dT2_dX * work + cp_mean * G * V1 / rho1R - half_V1sq
+        if all_shocked:
+            return F, slope
         return np.where(shocked, F, 0.0), np.where(shocked, slope, 1.0)
 
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -209,6 +209,8 @@ def nozzle_operation(gas, Pt, Tt, far, A8, A9, p0) -> NozzleOperation:
                   shock_area_ratio=shock_area_ratio, shock_p_upstream=shock_p_upstream,
                   shock_p_downstream=shock_p_downstream, npr=npr, npr_choke=npr_choke, npr_shock_at_exit=npr_shock,
                   npr_design=npr_design)
+    if len(shape) == 1:  # the fields have the input shape already (a network element's arrays)
+        return NozzleOperation(**fields)
     return NozzleOperation(**{key: _out(np.reshape(value, shape)) for key, value in fields.items()})
 
 
