@@ -5,8 +5,9 @@ each, the recording time, and the fraction recording adds.
 Run:  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python tests/bench/bench_recording.py [--n 5000]
 (n capacities give 2n recorded variables: the temperatures and the conductor heat flows.)
 The first run of the process pays the imports and first-call costs (and the start of the recorder
-process, hitecc.record.remote); each figure is the best of `--repeat` runs (the default 2), so
-neither is counted. HITECC_RECORDER=thread measures the in-process recorder instead.
+process, hitecc.record.remote); each figure is the best of `--repeat` runs (the default 5: on a
+shared machine the difference of two best-ofs needs several), so neither is counted.
+HITECC_RECORDER=thread measures the in-process recorder instead.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import synthetic  # noqa: E402
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--n", type=int, default=5000)
-    parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     from hitecc.simulate import Simulation
 
