@@ -230,8 +230,8 @@ def open_recording(path, network, variables: list[str], units: dict[str, str], *
                    "recording_name": recording_name, "properties": run_properties(network, t_end)}
         try:
             return RemoteRecorder(path, request, len(variables))
-        except OSError:
-            pass  # no process or no shared file here: record in this process
+        except (OSError, RecorderError):
+            pass  # no process (or one that stopped at once) or no shared file here: record in this process
     from hitecc.record.blueprint import start_recording
 
     return start_recording(path, network, variables, units, *network_topology(network), t_end=t_end,

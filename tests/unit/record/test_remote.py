@@ -122,3 +122,19 @@ def test_a_script_without_main_guard_records_once(tmp_path):
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["run"]
     assert read_rrd(tmp_path / "s.rrd")
+
+
+def test_without_a_recorder_process_the_run_records_in_process(tmp_path, monkeypatch):
+    """A machine where the process cannot start (no POSIX descriptor passing, say): the same file,
+    written by the in-process recorder."""
+    def refuse(self):
+        raise OSError("no processes here")
+
+    monkeypatch.setenv(remote.ENV, "process")
+    monkeypatch.setattr(remote, "_server", None)
+    monkeypatch.setattr(remote._Server, "__init__", refuse)
+    path = tmp_path / "fallback.rrd"
+    result = Simulation.from_file(ROOT / "networks" / "thermal_rc.yaml").run(rrd=path)
+    assert result.status == "ok"
+    t, values = read_rrd(path)["nodes.c1.T"]
+    np.testing.assert_array_equal(values, result["nodes.c1.T"])
