@@ -67,8 +67,12 @@ class _Server:
             raise OSError("the recorder process needs POSIX file-descriptor passing")
         ours, theirs = socket.socketpair()
         with ours, theirs:
-            env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}  # the same hitecc
-            self.process = subprocess.Popen([sys.executable, "-m", "hitecc.record.remote", str(theirs.fileno())],
+            # the same hitecc as this process: where it was imported from, then its sys.path, and -P so
+            # that `-m` does not put the working directory first (a source checkout's hitecc/ lacks
+            # hitecc.library, which installs from library/)
+            home = str(Path(__file__).resolve().parents[2])
+            env = {**os.environ, "PYTHONPATH": os.pathsep.join([home] + [p for p in sys.path if p and p != home])}
+            self.process = subprocess.Popen([sys.executable, "-P", "-m", "hitecc.record.remote", str(theirs.fileno())],
                                             pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, env=env)
             self.conn = Connection(ours.detach())
 

@@ -95,8 +95,10 @@ def test_a_killed_solver_still_leaves_what_it_sent(tmp_path):
         print(remote.server().process.pid, remote.server().buffer_path, flush=True)
         os._exit(3)
     """)
+    # run outside the checkout: `-c` puts the working directory first on sys.path, and a source tree's
+    # hitecc/ lacks hitecc.library (installed from library/)
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
-                         env={**os.environ, remote.ENV: "process"})
+                         env={**os.environ, remote.ENV: "process"}, cwd=tmp_path)
     assert out.returncode == 3, out.stderr
     pid, buffer = out.stdout.split()
     deadline = time.monotonic() + 60
@@ -118,7 +120,7 @@ def test_a_script_without_main_guard_records_once(tmp_path):
         Simulation.from_file({str(ROOT / "networks" / "thermal_rc.yaml")!r}).run(rrd={str(tmp_path / "s.rrd")!r})
     """))
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120,
-                         env={**os.environ, remote.ENV: "process"})
+                         env={**os.environ, remote.ENV: "process"}, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["run"]
     assert read_rrd(tmp_path / "s.rrd")
