@@ -6,7 +6,7 @@ import (0.4 s) and its encoding of the values (about 10 ns per value). On a mach
 core they overlap the solve; the solver only writes rows into a shared block and says which block
 is full.
 
-Protocol (one long-lived process per solver process, over a duplex pipe; recordings one at a time):
+Protocol (one long-lived process per solver process, over a socket pair; recordings one at a time):
 
     solver -> recorder   ("open", request)          the outline of the network, the variables, ...
                          ("rows", slot, n, times)   rows 0..n of shared block `slot` are ready
