@@ -75,6 +75,7 @@ class _Server:
             self.process = subprocess.Popen([sys.executable, "-P", "-m", "hitecc.record.remote", str(theirs.fileno())],
                                             pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, env=env)
             self.conn = Connection(ours.detach())
+        self.in_use = threading.Lock()  # one recording at a time: another one meanwhile records in-process
 
         self._map: mmap.mmap | None = None
         self.buffer_path: str | None = None
@@ -147,13 +148,19 @@ class RemoteRecorder:
         self._n = n_variables
         shape = (SLOTS, self.block_rows, max(n_variables, 1))
         self._server = server()
-        self._blocks = self._server.blocks(shape)
-        self._times = np.empty(self.block_rows)
-        self._slot, self._rows = 0, 0
-        self._busy = [False] * SLOTS
-        self._closed = False
-        self._error: str | None = None
-        self._send(("open", {**request, "buffer": self._server.buffer_path, "shape": shape}))
+        if not self._server.in_use.acquire(blocking=False):  # another thread's recording is open
+            raise RecorderError("the recorder process is busy")
+        try:
+            self._blocks = self._server.blocks(shape)
+            self._times = np.empty(self.block_rows)
+            self._slot, self._rows = 0, 0
+            self._busy = [False] * SLOTS
+            self._closed = False
+            self._error: str | None = None
+            self._send(("open", {**request, "buffer": self._server.buffer_path, "shape": shape}))
+        except BaseException:
+            self._server.in_use.release()
+            raise
 
     def _send(self, message) -> None:
         try:
@@ -211,6 +218,7 @@ class RemoteRecorder:
                     break
         finally:
             self._blocks = None
+            self._server.in_use.release()
         if self._error:
             raise RecorderError(f"recording {self.path} failed in the recorder process: {self._error}")
 
@@ -235,7 +243,8 @@ def open_recording(path, network, variables: list[str], units: dict[str, str], *
         try:
             return RemoteRecorder(path, request, len(variables))
         except (OSError, RecorderError):
-            pass  # no process (or one that stopped at once) or no shared file here: record in this process
+            pass  # no process (or one that stopped at once, or one busy with another thread's recording)
+            # or no shared file here: record in this process
     from hitecc.record.blueprint import start_recording
 
     return start_recording(path, network, variables, units, *network_topology(network), t_end=t_end,

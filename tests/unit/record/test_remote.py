@@ -140,3 +140,25 @@ def test_without_a_recorder_process_the_run_records_in_process(tmp_path, monkeyp
     assert result.status == "ok"
     t, values = read_rrd(path)["nodes.c1.T"]
     np.testing.assert_array_equal(values, result["nodes.c1.T"])
+
+
+def test_a_second_recording_meanwhile_records_in_process(tmp_path, monkeypatch):
+    """One recording at a time goes through the recorder process (another thread's, say, while the
+    first is open): the second is written in-process, and both files are complete."""
+    from hitecc.record.recorder import Recorder
+
+    monkeypatch.setenv(remote.ENV, "process")
+    net = Simulation.from_file(ROOT / "networks" / "thermal_rc.yaml").network
+    first = remote.open_recording(tmp_path / "a.rrd", net, ["nodes.x.T"], {"nodes.x.T": "K"}, t_end=1.0)
+    second = remote.open_recording(tmp_path / "b.rrd", net, ["nodes.x.T"], {"nodes.x.T": "K"}, t_end=1.0)
+    assert isinstance(first, remote.RemoteRecorder) and isinstance(second, Recorder)
+    for k in range(5):
+        first.append(0.1 * k, np.array([300.0 + k]))
+        second.append(0.1 * k, np.array([400.0 + k]))
+    first.close()
+    second.close()
+    np.testing.assert_array_equal(read_rrd(tmp_path / "a.rrd")["nodes.x.T"][1], 300.0 + np.arange(5))
+    np.testing.assert_array_equal(read_rrd(tmp_path / "b.rrd")["nodes.x.T"][1], 400.0 + np.arange(5))
+    third = remote.open_recording(tmp_path / "c.rrd", net, ["nodes.x.T"], {"nodes.x.T": "K"}, t_end=1.0)
+    assert isinstance(third, remote.RemoteRecorder)  # free again once the first has closed
+    third.close()
