@@ -32,7 +32,11 @@ def run(args) -> int:
     # the recorder process starts first, so that its imports (rerun's) overlap this process's
     from hitecc.record import remote
 
-    remote.prestart()
+    try:
+        remote.prestart()
+    except ValueError as exc:  # a bad HITECC_RECORDER: the environment is input too
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
     if not remote.enabled():  # recording in this process: rerun's import, outside the timing
         import hitecc.record.recorder  # noqa: F401
     # imports are excluded from the reported timing (the component library's too)

@@ -18,7 +18,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from hitecc.model.domains import DOMAINS
-from hitecc.record.outline import file_sha256, run_properties  # noqa: F401  (re-exported)
+from hitecc.record.outline import run_properties
 from hitecc.record.recorder import EVENTS_ENTITY, NETWORK_ENTITY, entity_path
 
 DOMAIN_TITLES = {"gaspath": "Gas path", "liquid": "Liquid / fuel", "gas": "Gas", "thermal": "Thermal",

@@ -107,7 +107,7 @@ class Recorder:
             self._groups.append((ent, start, start + len(members)))
             start += len(members)
             first, last = members[0], members[-1]
-            adjacent = last - first == len(members) - 1 and members == list(range(first, last + 1))
+            adjacent = members == list(range(first, last + 1))
             self._spans.append((first, last + 1) if adjacent else (None, None))
         n = len(self.variables)
         self.flush_every = max(1, int(flush_every))

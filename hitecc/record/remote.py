@@ -40,9 +40,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hitecc.record.outline import network_topology, outline, run_properties
+from hitecc.record.outline import OutlinedNetwork, network_topology, outline, run_properties
 
 ENV = "HITECC_RECORDER"  # "process" (the default) or "thread"
+MODES = ("process", "thread")
 BLOCK_VALUES = 250_000  # values per shared block (2 MB): sends of many rows, a small ring
 MAX_BLOCK_ROWS = 2000
 SLOTS = 16  # blocks in the ring: 32 MB at most (Docker's default /dev/shm is 64 MB; a full one: in-process)
@@ -53,7 +54,11 @@ class RecorderError(RuntimeError):
 
 
 def enabled() -> bool:
-    return os.environ.get(ENV, "process").strip().lower() != "thread"
+    """Whether recordings go through the recorder process (HITECC_RECORDER, default "process")."""
+    mode = os.environ.get(ENV, "process").strip().lower() or "process"
+    if mode not in MODES:
+        raise ValueError(f"{ENV}={mode!r}: expected one of {', '.join(MODES)}")
+    return mode == "process"
 
 
 # -- the recorder process, seen from the solver ----------------------------------------------------
@@ -261,7 +266,6 @@ class _Session:
         self._map = None
         try:
             from hitecc.record.blueprint import start_recording
-            from hitecc.record.outline import OutlinedNetwork
 
             shape = request["shape"]
             with open(request["buffer"], "rb") as f:

@@ -113,9 +113,9 @@ class Factorization:
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def solve_transposed(self, rhs: np.ndarray) -> np.ndarray | None:
-        """x with A^T x = rhs, or None where the backend has no transposed solve."""
-        return None
+    def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
+        """x with A^T x = rhs."""
+        raise NotImplementedError
 
 
 class _Empty(Factorization):

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from hitecc.errors import DomainError, SolverError
-from hitecc.solve.linear import Factorization, factorize
+from hitecc.solve.linear import factorize
 
 
 @dataclass
@@ -61,8 +61,7 @@ class _Broyden:
 
     stored as H_k = H_0 + sum_i u_i v_i^T with H_0 the factorisation's inverse. A chord iteration with
     a stale factorisation converges linearly (one digit per one or two iterations); the updates make it
-    superlinear at the cost of three solves per iteration, which are cheap beside an evaluation.
-    Backends without a transposed solve get no updates (the plain chord iteration)."""
+    superlinear at the cost of three solves per iteration, which are cheap beside an evaluation."""
 
     MAX_UPDATES = 20
 
@@ -70,7 +69,6 @@ class _Broyden:
         self.lu, self.zs, self.rs = lu, zs, rs
         self.u: list[np.ndarray] = []
         self.v: list[np.ndarray] = []
-        self.enabled = type(lu).solve_transposed is not Factorization.solve_transposed
 
     def step(self, r: np.ndarray) -> np.ndarray:
         """-H F in the unscaled unknowns."""
@@ -91,7 +89,7 @@ class _Broyden:
         return out
 
     def update(self, z_old, z_new, r_old, r_new) -> None:
-        if not self.enabled or len(self.u) >= self.MAX_UPDATES:
+        if len(self.u) >= self.MAX_UPDATES:
             return
         s = (z_new - z_old) / self.zs
         Hy = self._apply((r_new - r_old) / self.rs)

@@ -97,12 +97,12 @@ class ScaledMap:
         values, d_speed, d_line = {}, {}, {}
         for name, factor in ((flow, s.s_Wc), ("PR", s.s_PR), ("eff", s.s_eff)):
             if name in raw.values:
-                values[name] = factor * raw.values[name] + (1.0 - factor if name == "PR" else 0.0)
+                values[name] = self._scaled(name, factor, raw.values[name])
                 d_speed[name] = factor * raw.d_speed[name] / s.s_Nc
                 d_line[name] = factor * raw.d_line[name]
         if self.map.kind == "turbine":
             line = np.broadcast_to(np.asarray(line, dtype=float), values[flow].shape)
-            values["PR"] = 1.0 + s.s_PR * (line - 1.0)
+            values["PR"] = self._turbine_PR(line)
             d_speed["PR"] = np.zeros_like(line)
             d_line["PR"] = np.full_like(line, s.s_PR)
         return MapValues(raw.map_name, raw.line_axis, values, d_speed, d_line, raw.outside_speed * s.s_Nc,
@@ -113,14 +113,23 @@ class ScaledMap:
         derivatives, for 1-d float arrays Nc and line of one shape (a kernel's map read)."""
         s = self.scalars
         tables, outside_speed, outside_line = self.map.values(Nc / s.s_Nc, line)
-        flow = s.s_Wc * tables[0] + 0.0
+        flow = self._scaled(self.map.flow_name, s.s_Wc, tables[0])
         if self.map.kind == "turbine":  # tables (Wp, eff); PR is the scaled line coordinate
-            eff = s.s_eff * tables[1] + 0.0
-            PR = 1.0 + s.s_PR * (line - 1.0)
+            eff = self._scaled("eff", s.s_eff, tables[1])
+            PR = self._turbine_PR(line)
         else:  # (Wc, PR, eff)
-            PR = s.s_PR * tables[1] + (1.0 - s.s_PR)
-            eff = s.s_eff * tables[2] + 0.0
+            PR = self._scaled("PR", s.s_PR, tables[1])
+            eff = self._scaled("eff", s.s_eff, tables[2])
         return flow, PR, eff, outside_speed * s.s_Nc, outside_line
+
+    @staticmethod
+    def _scaled(name: str, factor: float, table: np.ndarray) -> np.ndarray:
+        """A map table in engine terms: factor x table, and for PR its excess over 1 scaled (+ 1 - factor)."""
+        return factor * table + (1.0 - factor if name == "PR" else 0.0)
+
+    def _turbine_PR(self, line: np.ndarray) -> np.ndarray:
+        """A turbine's PR: its line coordinate (the map's expansion ratio) with the excess over 1 scaled."""
+        return 1.0 + self.scalars.s_PR * (line - 1.0)
 
     def surge_line(self, Nc=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Nc, Wc, PR) on the surge R-line, scaled; by default at the map's speed lines."""

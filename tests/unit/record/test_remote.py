@@ -162,3 +162,19 @@ def test_a_second_recording_meanwhile_records_in_process(tmp_path, monkeypatch):
     third = remote.open_recording(tmp_path / "c.rrd", net, ["nodes.x.T"], {"nodes.x.T": "K"}, t_end=1.0)
     assert isinstance(third, remote.RemoteRecorder)  # free again once the first has closed
     third.close()
+
+
+def test_an_unknown_recorder_mode_is_named_with_the_allowed_ones(monkeypatch):
+    monkeypatch.setenv(remote.ENV, "proces")
+    with pytest.raises(ValueError, match=r"HITECC_RECORDER='proces': expected one of process, thread"):
+        remote.enabled()
+    monkeypatch.setenv(remote.ENV, "Thread")
+    assert not remote.enabled()
+
+
+def test_solve_with_an_unknown_recorder_mode_exits_2(monkeypatch, capsys):
+    from hitecc.cli.main import main
+
+    monkeypatch.setenv(remote.ENV, "bogus")
+    assert main(["solve", str(ROOT / "networks" / "thermal_rc.yaml"), "--quiet"]) == 2
+    assert "HITECC_RECORDER='bogus': expected one of process, thread" in capsys.readouterr().err
