@@ -20,7 +20,7 @@ from hitecc.assembly.partial import PartialEvaluator
 from hitecc.assembly.pattern import build_pattern
 from hitecc.assembly.sampled import group_unknowns, is_due, sample_times, sample_update
 from hitecc.assembly.view import EvalContext, View
-from hitecc.errors import WorstResidual
+from hitecc.errors import DomainError, InputError, WorstResidual
 
 
 class EventState:
@@ -42,9 +42,11 @@ class EventState:
 
 
 class System:
-    def __init__(self, layout: Layout, analytic: bool = True):
+    def __init__(self, layout: Layout, analytic: bool = True, jacobians: bool = True):
         """`analytic`: use the element types' analytic Jacobian blocks (False: finite differences for
-        every entry, the reference the hybrid Jacobian is tested against)."""
+        every entry, the reference the hybrid Jacobian is tested against). Without `jacobians` the
+        system only evaluates (a batched Jacobian's replica: hitecc.assembly.replica): no pattern, no
+        colourings."""
         self.layout = layout
         self.n = layout.n_unknowns
         self.unknown_names = layout.unknown_names
@@ -64,9 +66,10 @@ class System:
                 self.carried_unknowns[g.unknown_idx[uname]] = True
                 self.carried_rows[g.eq_rows[ename]] = True
                 self.carried_pairs.append((np.asarray(g.unknown_idx[uname]), np.asarray(g.eq_rows[ename])))
-        self.pattern = build_pattern(layout)
-        self._set_jacobian_blocks(analytic)
-        self.n_colours = self.fd_full.n_colours
+        self.pattern = build_pattern(layout) if jacobians else None
+        if jacobians:
+            self._set_jacobian_blocks(analytic)
+        self.n_colours = self.fd_full.n_colours if jacobians else 0
         self.residual_evaluations = 0
         self.jacobian_evaluations = 0
         self.node_groups = [g for g in layout.groups if g.kind == "node"]
@@ -83,11 +86,15 @@ class System:
         # ... and those node groups' properties that the event groups' ports read
         event_domains = {d for g in self._event_groups for d in g.port_domain.values()}
         self._event_property_groups = [g for g in self.node_groups if g.domain in event_domains]
-        self._last_events = None  # (t, y, yd, discrete state, events, F) of the last `residual` call
+        self._last_residual = None  # (t, y, yd, discrete state, F) of the last `residual` call
         self._switched_groups = [g for g in layout.groups if len(g.cls.modes) > 1]
-        # finite-difference columns re-evaluate only what they reach (hitecc.assembly.partial)
+        # finite-difference columns re-evaluate only what they reach (hitecc.assembly.partial), or all of
+        # a Jacobian's columns are one evaluation of a replica of the network (hitecc.assembly.replica)
         self.partial_jacobians = True
+        self.batched_jacobians = True
         self._partial_evaluator = None
+        self._batched_fd = None  # BatchedFD once built; False where it is not available
+        self.batched_unavailable = ""  # why not, if so
 
     def _set_unknown_attributes(self) -> None:
         for group in self.layout.groups:
@@ -179,27 +186,20 @@ class System:
         return y
 
     def residual(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        """F(t, y, yd). The event functions of the same evaluation are kept: the integrator asks for
-        them at the state its Newton iteration has just evaluated (see `event_values`)."""
-        if self.layout.n_events == 0:
-            ctx = self.evaluate(t, y, yd, want_outputs=False)
-        else:
-            ctx = self.evaluate(t, y, yd, want_events=True, want_outputs=False)
-        self._last_events = (ctx.t, y.copy(), yd.copy(), self._discrete_state(), ctx.events, ctx.r.copy())
+        """F(t, y, yd), without the event functions: a Newton iterate is hardly ever the point the
+        integrator asks them at (the accepted state is the last iterate plus its correction: 31 of
+        562 asks on the turbojet's transient), and they cost ~9 % of an evaluation there."""
+        ctx = self.evaluate(t, y, yd, want_outputs=False)
+        self._last_residual = (ctx.t, y.copy(), yd.copy(), self._discrete_state(), ctx.r.copy())
         return ctx.r
 
     def last_residual_at(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray | None:
         """F of the last `residual` call if it was at this very point (and discrete state), else None:
         a trim's rate check starts at the point its Newton iteration has just evaluated."""
-        last = self._last_at(t, y, yd)
-        return None if last is None else last[5].copy()
-
-    def _last_at(self, t: float, y: np.ndarray, yd: np.ndarray):
-        """The last `residual` call's (t, y, yd, discrete state, events, F) if it was at this point."""
-        last = self._last_events
+        last = self._last_residual
         if (last is not None and last[0] == float(t) and np.array_equal(last[1], y) and np.array_equal(last[2], yd)
                 and last[3] == self._discrete_state()):
-            return last
+            return last[4].copy()
         return None
 
     def _discrete_state(self) -> tuple:
@@ -208,14 +208,10 @@ class System:
                 self.hold, self.held.tobytes() if self.hold else b"", getattr(self.layout, "design_active", False))
 
     def _component_events(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        """The component event functions at (t, y, yd): those of the last `residual` call if it was
-        at this very point, else from the groups with events only (and the properties of the nodes
-        on their ports). Kernels read unknowns, inputs (unknowns, schedules, modes) and the node
-        properties of their ports, never another element's results, so the values are the same as
-        a full evaluation's (tests/unit/assembly/test_partial_evaluation.py)."""
-        last = self._last_at(t, y, yd)
-        if last is not None and last[4] is not None:
-            return last[4].copy()
+        """The component event functions at (t, y, yd), from the groups with events only (and the
+        properties of the nodes on their ports). Kernels read unknowns, inputs (unknowns, schedules,
+        modes) and the node properties of their ports, never another element's results, so the values
+        are the same as a full evaluation's (tests/unit/assembly/test_partial_evaluation.py)."""
         layout = self.layout
         if self._events_need_all or layout.design_active or layout.design_conditions_held:
             # a design solve in progress holds input values (design.hold_conditions): the full path
@@ -245,6 +241,32 @@ class System:
         self.fd_full, self.fd_diff = full, diff
         self._diff_entries = np.flatnonzero(self.differential[full.cols])  # full data of the diff pattern
 
+    def _batched(self):
+        """The BatchedFD of this system, or None (turned off, the reference path of `partial_jacobians`
+        = False, too large to pay, or a network the replica cannot map: `batched_unavailable` says)."""
+        if not (self.batched_jacobians and self.partial_jacobians) or self._batched_fd is False:
+            return None
+        if self._batched_fd is None:
+            from hitecc.assembly.replica import BatchedFD
+            try:
+                self._batched_fd = BatchedFD(self)
+            except (ValueError, InputError) as exc:
+                self._batched_fd, self.batched_unavailable = False, str(exc)
+                return None
+        return self._batched_fd
+
+    def _try_batched(self, compute):
+        """compute(BatchedFD) if there is one (counted as one evaluation), else None; None too if a
+        column's point is out of domain (the colour by colour path then steps the other way there)."""
+        batched = self._batched()
+        if batched is None:
+            return None
+        self.residual_evaluations += 1
+        try:
+            return compute(batched)
+        except DomainError:
+            return None
+
     def _partial(self):
         if self._partial_evaluator is None:
             self._partial_evaluator = PartialEvaluator(self)
@@ -268,6 +290,9 @@ class System:
         colour re-evaluating only the groups its columns reach, unless `partial_jacobians` is off:
         hitecc.assembly.partial)."""
         self.jacobian_evaluations += 1
+        pair = self._try_batched(lambda b: b.jacobians(t, y, yd))
+        if pair is not None:
+            return pair
         if not self.partial_jacobians and self.analytic is None:
             r0 = self.residual(t, y, yd)
             jy = self.fd_full.compute(lambda x: self.residual(t, x, yd), y, r0, self.scale)
@@ -291,6 +316,10 @@ class System:
         """Jacobian w.r.t. z where z_j = yd_j if use_yd[j] else y_j (trim and re-initialisation)."""
         self.jacobian_evaluations += 1
         z0 = np.where(use_yd, yd, y)
+        jz = self._try_batched(lambda b: b.mixed(t, y, yd, use_yd))
+        if jz is not None:
+            self._last_mixed = (float(t), self._discrete_state(), np.array(use_yd, dtype=bool), jz)
+            return jz
 
         if not self.partial_jacobians and self.analytic is None:
             def f(z):
@@ -334,7 +363,10 @@ class System:
         self.jacobian_evaluations += 1
         fd = self.fd_diff
         diff_entries = self._diff_entries  # mixed's entries in differential columns
-        if self.partial_jacobians or self.analytic is not None:
+        jy_diff = self._try_batched(lambda b: b.differential_columns(t, y, yd))
+        if jy_diff is not None:
+            pass
+        elif self.partial_jacobians or self.analytic is not None:
             pe = self._partial()
             base = self.evaluate(t, y, yd, want_outputs=False, log_flows=True)
             plan_d = self._column_plans("y-differential", fd, np.ones(self.n, bool))
@@ -458,7 +490,9 @@ class System:
             return self.residual(t, np.where(use_yd, y, z), np.where(use_yd, z, yd))
 
         try:
-            r0 = self.residual(t, y, yd)
+            r0 = self.last_residual_at(t, y, yd)  # the consistent solve's last evaluation, usually
+            if r0 is None:
+                r0 = self.residual(t, y, yd)
             r1 = self.residual(t + dt, np.where(use_yd, y + dt * yd, y), yd)
             b = (r1 - r0) / dt
             lu = lu_cache.get("lu")

@@ -39,6 +39,43 @@ there: the corrected-speed reference), map_speed, map_line (the map point the de
 DESIGN_KEYS = ("design_flow", "design_PR", "design_eff", "map_speed", "map_line")
 
 
+# maps already read, by file and its size and modification time: a file names its element only in its errors,
+# and a file that loaded once loads the same for every element (a batched Jacobian's replica builds the
+# network's groups again: hitecc.assembly.replica)
+_loaded_maps: dict[tuple, object] = {}
+
+
+def _loaded_map(path: Path, element: str):
+    stat = Path(path).stat()
+    key = (str(Path(path).resolve()), stat.st_size, stat.st_mtime_ns)
+    pmap = _loaded_maps.get(key)
+    if pmap is None:
+        pmap = _loaded_maps[key] = load_map(path, element=element)
+    return pmap
+
+
+def _scaled_map(group, i: int, spec, kind: str, path: Path) -> ScaledMap:
+    """Instance i's map scaled to its design values (closed-form scalars); located errors."""
+    p = group.params
+    pmap = group.cache.setdefault("map_files", {}).get(str(path))
+    if pmap is None:
+        pmap = group.cache["map_files"][str(path)] = _loaded_map(path, spec.path)
+    if pmap.kind != kind:
+        raise group.error(i, f"map {pmap.name} is a {pmap.kind} map; this element needs a {kind} map",
+                          param="map")
+    speed_map = float(p["map_speed"][i]) or None
+    line_map = float(p["map_line"][i]) or None
+    try:
+        scalars = design_scalars(pmap, Nc=1.0, Wc=float(p["design_flow"][i]), eff=float(p["design_eff"][i]),
+                                 PR=float(p["design_PR"][i]), speed_map=speed_map, line_map=line_map,
+                                 element=spec.path)
+    except InputError as exc:
+        where = "map_speed" if "map point" in exc.message and spec.param_locations.get("map_speed") else \
+            "map_line" if "map point" in exc.message and spec.param_locations.get("map_line") else "design_flow"
+        raise group.error(i, exc.message.split(": ", 1)[-1], param=where) from None
+    return ScaledMap(pmap, scalars)
+
+
 def scaled_maps(group, kind: str, params_fixed: bool = False) -> list[tuple[ScaledMap, np.ndarray]]:
     """(scaled map, instance indices) per distinct map and design point of the group (cached; with
     `params_fixed`, no design point varies the group's parameters, so the cache needs no check)."""
@@ -53,27 +90,24 @@ def scaled_maps(group, kind: str, params_fixed: bool = False) -> list[tuple[Scal
         return cached[1]
     by_key: dict[tuple, list[int]] = {}
     scaled: dict[tuple, ScaledMap] = {}
+    # one ScaledMap per (map file, design values), kept across rebuilds: a finite-difference column that
+    # moves one instance's design value (a design solve's, or one copy's of a batched Jacobian:
+    # hitecc.assembly.replica) rebuilds that instance's scalars only
+    known = group.cache.setdefault("scaled_by_design", {})
+    if len(known) > 4 * group.n + 64:
+        known.clear()
+    paths = group.cache.get("map_paths")
+    if paths is None:  # a map name is a string parameter: no design solve varies it
+        paths = group.cache["map_paths"] = [_map_path(group, i, kind) for i in range(group.n)]
     for i, spec in enumerate(group.specs):
-        path = _map_path(group, i, kind)
-        pmap = group.cache.setdefault("map_files", {}).get(str(path))
-        if pmap is None:
-            pmap = group.cache["map_files"][str(path)] = load_map(path, element=spec.path)
-        if pmap.kind != kind:
-            raise group.error(i, f"map {pmap.name} is a {pmap.kind} map; this element needs a {kind} map",
-                              param="map")
-        speed_map = float(p["map_speed"][i]) or None
-        line_map = float(p["map_line"][i]) or None
-        try:
-            scalars = design_scalars(pmap, Nc=1.0, Wc=float(p["design_flow"][i]), eff=float(p["design_eff"][i]),
-                                     PR=float(p["design_PR"][i]), speed_map=speed_map, line_map=line_map,
-                                     element=spec.path)
-        except InputError as exc:
-            where = "map_speed" if "map point" in exc.message and spec.param_locations.get("map_speed") else \
-                "map_line" if "map point" in exc.message and spec.param_locations.get("map_line") else "design_flow"
-            raise group.error(i, exc.message.split(": ", 1)[-1], param=where) from None
-        key = (str(path), scalars)
+        path = paths[i]
+        design_values = tuple(float(p[k][i]) for k in DESIGN_KEYS)
+        smap = known.get((str(path), design_values))
+        if smap is None:
+            smap = known[(str(path), design_values)] = _scaled_map(group, i, spec, kind, path)
+        key = (str(path), smap.scalars)
         by_key.setdefault(key, []).append(i)
-        scaled[key] = ScaledMap(pmap, scalars)
+        scaled[key] = smap
     found = [(scaled[k], np.array(idx)) for k, idx in by_key.items()]
     group.cache["maps"] = (key_all, found)
     return found

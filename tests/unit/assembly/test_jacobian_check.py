@@ -258,6 +258,10 @@ def test_jacobian_cost_is_colours_plus_one(tmp_path, shaft_element):
         y, yd = perturbed_state(system)
         before = system.residual_evaluations
         system.jacobians(0.0, y, yd)
+        assert system.residual_evaluations - before == 1  # all columns in one replica evaluation
+        system.batched_jacobians = False
+        before = system.residual_evaluations
+        system.jacobians(0.0, y, yd)
         assert system.residual_evaluations - before == system.fd_full.n_colours + system.fd_diff.n_colours + 1
 
 

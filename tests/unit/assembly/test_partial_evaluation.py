@@ -39,11 +39,13 @@ def _states(sim):
 
 def _jacobians(system, partial, t, y, yd, use_yd):
     system.partial_jacobians = partial
+    system.batched_jacobians = False  # (the replica's columns: tests/unit/assembly/test_replica.py)
     try:
         jy, jyd = system.jacobians(t, y, yd)
         jz = system.mixed_jacobian(t, y, yd, use_yd)
     finally:
         system.partial_jacobians = True
+        system.batched_jacobians = True
     return jy, jyd, jz
 
 
@@ -66,12 +68,9 @@ def test_event_values_from_event_groups_equal_full_evaluation(path):
     sim = Simulation.from_file(path)
     system = sim.system
     for t, y, yd in _states(sim):
-        system._last_events = None  # no cached evaluation at this point
         g = system._component_events(t, y, yd)
         full = system.evaluate(t, y, yd, want_events=True, want_outputs=False).events
         np.testing.assert_array_equal(g, full)
-        system.residual(t, y, yd)  # now cached: the same values again
-        np.testing.assert_array_equal(system._component_events(t, y, yd), full)
 
 
 FUEL = [p for p in NETWORKS if p.stem in ("fuel_thermal", "fuel_thermal_h2")]
@@ -119,6 +118,7 @@ def test_restart_jacobians_from_the_mixed_jacobian(path):
     system = sim.system
     t, y, yd = _states(sim)[-1]
     assert system.restart_jacobians(t + 1.0, y, yd) is None  # no mixed Jacobian made there
+    system.batched_jacobians = False  # (a replica's columns agree to rounding: test_replica.py)
     for partial in (True, False):
         system.partial_jacobians = partial
         try:
