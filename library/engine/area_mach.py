@@ -106,7 +106,7 @@ def _pt_free(gas, Tt, far):
         if T_sonic.shape != Tt.shape:
             T_sonic = np.broadcast_to(T_sonic, Tt.shape)
         h, _, s, g = gas.hcsg(T_sonic, far)
-        dlnp, w, _ = _pt_free_state(s_ref, R, T_sonic, s, ht - h)  # V*^2 = gamma R T*: no cancellation
+        dlnp, w, _ = _pt_free_state(s_ref, R, T_sonic, s, ht - h)  # V*^2 = gamma R T* > 0: no cancellation
         found = tuple(np.asarray(x, dtype=float) for x in (ht, s_ref, R, T_sonic, dlnp, w, g))
         for x in found:
             if x.flags.writeable:
@@ -117,11 +117,11 @@ def _pt_free(gas, Tt, far):
 
 
 def _pt_free_state(s_ref, R, T, s, h_drop):
-    """(ln p - ln pt, ln(rho V) - ln pt, V^2) at static T from s(T, P_REF) and h(Tt) - h(T)."""
+    """(ln p - ln pt, ln(rho V) - ln pt, V^2) at static T from s(T, P_REF) and h(Tt) - h(T).
+    At T = Tt (V = 0) w is -inf: a caller that can get there ignores numpy's divide warning."""
     V2 = np.maximum(2.0 * h_drop, 0.0)
     dlnp = (s - s_ref) / R
-    with np.errstate(divide="ignore"):
-        w = dlnp - np.log(R * T) + 0.5 * np.log(V2)
+    w = dlnp - np.log(R * T) + 0.5 * np.log(V2)
     return dlnp, w, V2
 
 
@@ -167,11 +167,11 @@ class Isentrope:
         T = _f(T)
         _, cp, s, gamma = self.gas.hcsg(T, self.far)
         R = self.R
-        dlnp, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.gas.h_drop(T, self.Tt, self.far))
+        with np.errstate(divide="ignore"):  # the stagnation state, V = 0
+            dlnp, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.gas.h_drop(T, self.Tt, self.far))
+            dln_flux = cp / R - 1.0 - cp * T / V2
         V = np.sqrt(V2)
         mach = V / np.sqrt(gamma * R * T)
-        with np.errstate(divide="ignore"):
-            dln_flux = cp / R - 1.0 - cp * T / V2
         return IsentropicState(T, np.exp(self.ln_pt + dlnp), V, mach, self.ln_pt + w, dln_flux)
 
     def at_pressure(self, p) -> IsentropicState:
@@ -191,7 +191,8 @@ class Isentrope:
         g = self.gamma_sonic
         ar = np.maximum(area_ratio, 1.0)
         near = ar < 1.1
-        if near.all():
+        some_near = near.any()
+        if some_near and near.all():
             return np.log(self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0))))
         e = (g + 1.0) / (2.0 * (g - 1.0))
         M = np.full(ar.shape, 0.3 if branch == SUBSONIC else 2.5)
@@ -204,7 +205,7 @@ class Isentrope:
             for _ in range(6):
                 M = np.sqrt(np.maximum(a * (b * (ar * M) ** inv_e - 1.0), 1.0))
         far_from_sonic = self.T_sonic * 0.5 * (g + 1.0) / (1.0 + 0.5 * (g - 1.0) * M * M)
-        if not near.any():
+        if not some_near:
             return np.log(far_from_sonic)
         near_sonic = self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0)))
         return np.log(np.where(near, near_sonic, far_from_sonic))
@@ -232,6 +233,8 @@ class Isentrope:
         return self.at(T)
 
     def _solve_area_ratio(self, area_ratio, branch: str) -> np.ndarray:
+        if not (area_ratio > 1.0).any():  # A = A*, as a convergent nozzle's throat: the sonic state itself
+            return np.exp(np.log(self.T_sonic))  # (what the solve's exp(x_sonic) gives, to the bit)
         sign = 1.0 if branch == SUBSONIC else -1.0
         u_target = sign * np.sqrt(np.log(np.maximum(area_ratio, 1.0)))
         x_sonic = np.log(self.T_sonic)
@@ -247,19 +250,18 @@ class Isentrope:
         # second kernel call; near Tt (the subsonic branch at large A/A*) gas.h_drop keeps its digits
         plain_drop = branch == SUPERSONIC
 
-        def residual(x):
+        def residual(x):  # u has the branch's sign: both solvers keep x on the branch's side of x_sonic
             T = np.exp(x)
             h, cp, s, _ = gas.hcsg(T, far)
             _, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.ht - h if plain_drop else gas.h_drop(T, self.Tt, far))
-            deficit = np.maximum(self._w_sonic - w, 0.0)
-            u = np.sign(x - x_sonic) * np.sqrt(deficit)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                slope = -(cp / R - 1.0 - cp * T / V2) / (2.0 * u)
+            u = sign * np.sqrt(np.maximum(self._w_sonic - w, 0.0))
+            slope = -(cp / R - 1.0 - cp * T / V2) / (2.0 * u)  # infinite at the sonic point (u = 0)
             return u - u_target, slope
 
-        x = _newton_in_bracket(residual, x0, lo, hi)
-        if x is None:
-            x = bracketed_newton(residual, x0, lo, hi, what=f"{branch} Mach number at A/A*")
+        with np.errstate(divide="ignore", invalid="ignore"):  # once for the whole solve, not per iteration
+            x = _newton_in_bracket(residual, x0, lo, hi)
+            if x is None:
+                x = bracketed_newton(residual, x0, lo, hi, what=f"{branch} Mach number at A/A*")
         return np.exp(np.where(u_target == 0.0, x_sonic, x))
 
 
@@ -275,20 +277,20 @@ def _newton_in_bracket(residual, x0, lo, hi):
     the bracket, a step is not finite or NEWTON_MAX_ITER steps did not converge (then the safeguarded
     roots.bracketed_newton solves from the guess). On one or two points the cost is numpy's per-call
     overhead, which the bracketing's bookkeeping about doubles; the root agrees with bracketed_newton's
-    to its tolerance (a few 1e-14 in ln T, the residual's round-off floor near the sonic point)."""
+    to its tolerance (a few 1e-14 in ln T, the residual's round-off floor near the sonic point).
+    The caller ignores numpy's divide and invalid warnings (a non-finite step is handled here)."""
     x = np.array(np.broadcast_to(x0, np.shape(lo)), dtype=float)
     if not ((x > lo) & (x < hi)).all():  # the perfect-gas guess is off (a large subsonic A/A*, T near Tt)
         return None
     last = None  # the size of the previous Newton step
     for _ in range(NEWTON_MAX_ITER):
         r, slope = residual(x)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(r == 0.0, 0.0, -r / slope)
-        if not np.isfinite(step).all():
-            return None
+        step = -r / slope  # inside the bracket (not at the sonic point) the slope is finite and positive
         x_new = x + step
-        outside = (x_new <= lo) | (x_new >= hi)
-        if outside.any():  # an overshoot (far from the root): halfway to the bracket's end instead
+        if not ((x_new > lo) & (x_new < hi)).all():  # one test in the usual case, where every step lands inside
+            if not np.isfinite(step).all():
+                return None
+            outside = (x_new <= lo) | (x_new >= hi)  # an overshoot (far from the root): halfway to the end
             x = np.where(outside, 0.5 * (x + np.where(x_new >= hi, hi, lo)), x_new)
             last = None
             continue

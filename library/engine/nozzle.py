@@ -49,39 +49,41 @@ def ideal_exit(gas, Pt, Tt, far, m, p0) -> dict:
             "mach_throat": np.minimum(state.mach, 1.0), "npr": Pt / p0}
 
 
-def nozzle_flows(gas, Pt, Tt, far, A8, A9, p0) -> tuple[np.ndarray, np.ndarray]:
+def nozzle_flows(gas, Pt, Tt, far, A8, A9, p0, flow=None) -> tuple[np.ndarray, np.ndarray]:
     """(m_unchoked, m_choked): A9 (rho V) of the subsonic isentropic exit at p0 (the sonic flux once
     p0 falls below the sonic pressure: non-decreasing in Pt/p0), and A8 (rho V)*.
 
     Where p0 <= p* the unchoked flux is the sonic flux itself (no inversion at p* = the sonic state);
     the sonic state depends on (Tt, far) only and is memoised (area_mach.Isentrope), so a choked
-    nozzle whose Tt and far have not moved costs no inversion at all.
+    nozzle whose Tt and far have not moved costs no inversion at all. flow: Isentrope(gas, Tt, Pt, far)
+    if the caller has it (the element shares it with under_expanded).
     """
-    flow = Isentrope(gas, Tt, Pt, far)
+    flow = Isentrope(gas, Tt, Pt, far) if flow is None else flow
     ln_flux_sonic = flow.ln_flux_sonic
+    flux_sonic = np.exp(ln_flux_sonic)
     choked = p0 <= flow.p_sonic
-    if choked.all():
-        ln_flux = ln_flux_sonic
-    else:
-        p_exit = np.minimum(np.maximum(p0, flow.p_sonic), Pt)
-        ln_flux = np.where(choked, ln_flux_sonic, flow.at_pressure(p_exit).ln_flux)
+    if choked.all():  # p0 <= p* < Pt: every point flows, at the sonic flux
+        return A9 * flux_sonic, A8 * flux_sonic
+    p_exit = np.minimum(np.maximum(p0, flow.p_sonic), Pt)
+    ln_flux = np.where(choked, ln_flux_sonic, flow.at_pressure(p_exit).ln_flux)
     with np.errstate(divide="ignore"):
         flux = np.where(p0 < Pt, np.exp(ln_flux), 0.0)
-    return A9 * flux, A8 * np.exp(ln_flux_sonic)
+    return A9 * flux, A8 * flux_sonic
 
 
 UNDER_EXPANDED_OUTPUTS = frozenset({"regime", "thrust_gross", "V_exit", "p_exit", "mach_exit", "mach_throat", "npr",
                                     "shock_area_ratio", "exit_area_ideal", "design_margin"})
 
 
-def under_expanded(gas, Pt, Tt, far, A8, A9, p0) -> dict | None:
+def under_expanded(gas, Pt, Tt, far, A8, A9, p0, flow=None) -> dict | None:
     """The outputs UNDER_EXPANDED_OUTPUTS of nozzle_operation when every point is under-expanded
     (regime 3: NPR = Pt/p0 above npr_design = Pt/p9 of the supersonic exit), the same numbers
     without the subsonic exit state and the exit-plane shock that only the other regimes need; None
     if some point is not under-expanded. (npr_design >= npr_shock_at_exit >= npr_choke, so
-    NPR > npr_design is regime 3.) For a block that reads, say, the gross thrust in every evaluation."""
+    NPR > npr_design is regime 3.) For a block that reads, say, the gross thrust in every evaluation.
+    flow: Isentrope(gas, Tt, Pt, far) if the caller has it."""
     _check_inputs(Pt, Tt, A8, A9, p0)
-    flow = Isentrope(gas, Tt, Pt, far)
+    flow = Isentrope(gas, Tt, Pt, far) if flow is None else flow
     sup = flow.at_area_ratio(np.maximum(A9 / A8, 1.0), SUPERSONIC)
     npr, npr_design = Pt / p0, Pt / sup.p
     if not (npr > npr_design).all():
@@ -170,8 +172,12 @@ class CDNozzle(Component):
         A9 = np.where(ideal, A8, np.maximum(v["exit_area"], A8))
         Pt, Tt, far, p0 = pa.Pt, pa.Tt, np.maximum(pa.far, 0.0), pb.Pt
         m_un, m_ch = np.empty(v.n), np.empty(v.n)
-        for gas, sel in port_gas(v, "a"):
-            m_un[sel], m_ch[sel] = nozzle_flows(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], p0[sel])
+        groups = port_gas(v, "a")
+        flows = []  # the isentrope of each gas group, for the outputs' under-expanded shortcut too
+        for gas, sel in groups:
+            flows.append(Isentrope(gas, Tt[sel], Pt[sel], far[sel]))
+            m_un[sel], m_ch[sel] = nozzle_flows(gas, Pt[sel], Tt[sel], far[sel], A8[sel], A9[sel], p0[sel],
+                                                flow=flows[-1])
         m = v["m_dot"]
         v.residual("flow", m - m_ch * choke_blend(m_un / m_ch, choke_band(A8, A9)))
         pass_through(v, m, FLOW_EPS * v["m_nominal"])
@@ -180,8 +186,9 @@ class CDNozzle(Component):
         if not (v.ctx.want_outputs or promoted):
             return
         if not v.ctx.want_outputs and not ideal.any() and promoted <= UNDER_EXPANDED_OUTPUTS:
-            groups = port_gas(v, "a")  # another block reads some outputs: an under-expanded jet needs less
-            light = None if len(groups) > 1 else under_expanded(groups[0][0], Pt, Tt, far, A8, A9, np.minimum(p0, Pt))
+            # another block reads some outputs: an under-expanded jet needs less
+            light = None if len(groups) > 1 else under_expanded(groups[0][0], Pt, Tt, far, A8, A9, np.minimum(p0, Pt),
+                                                                flow=flows[0])
             if light is not None:
                 for k, values in light.items():
                     v.output(k, values)
