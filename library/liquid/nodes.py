@@ -116,6 +116,16 @@ class _LiquidNode(Component):
             layout._liquid_fluids = found
         return found
 
+    @classmethod
+    def _one_fluid_in_order(cls, layout) -> bool:
+        """Whether the liquid domain has one fluid and its nodes are the domain's in order (computed once)."""
+        whole = layout.__dict__.get("_liquid_one_fluid")
+        if whole is None:
+            fluids = cls.domain_fluids(layout)
+            whole = layout._liquid_one_fluid = len(fluids) == 1 and np.array_equal(
+                fluids[0][1], np.arange(layout.domain_sizes["liquid"]))
+        return whole
+
     def properties(self, v) -> None:
         """Fluid properties of every liquid node, one table call per fluid for the whole domain (the
         first liquid group of an evaluation computes them; a table call costs far more per call than
@@ -129,17 +139,19 @@ class _LiquidNode(Component):
             # liquid state (about half of a Jacobian's columns, every d/dyd one) reuses the last evaluation's.
             # The arrays are shared read-only (by the memo, and by partial evaluations built on this one:
             # hitecc.assembly.partial); every reader takes a gathered copy.
+            # States are compared bit for bit (bytes: cheaper than np.array_equal; equal bits, equal properties).
             memo = layout.__dict__.get("_liquid_props_memo")
             batch = layout.__dict__.get("_liquid_props_batch")
-            found = batch.get((p_all.tobytes(), h_all.tobytes())) if batch else None
+            state = (p_all.tobytes(), h_all.tobytes())
+            found = batch.get(state) if batch else None
             if found is not None:  # computed with the other columns of a Jacobian (`prefetch_properties`)
                 props.update(found)
-            elif memo is not None and np.array_equal(memo[0], p_all) and np.array_equal(memo[1], h_all):
-                props.update(memo[2])
+            elif memo is not None and memo[0] == state:
+                props.update(memo[1])
             else:
                 size = layout.domain_sizes["liquid"]
                 fluids = self.domain_fluids(layout)
-                whole = len(fluids) == 1 and np.array_equal(fluids[0][1], np.arange(size))
+                whole = self._one_fluid_in_order(layout)
                 for model, nodes in fluids:
                     values_of = model.properties(p_all[nodes], h_all[nodes]) if not whole else \
                         model.properties(p_all, h_all)  # one fluid, nodes in order: no scatter
@@ -156,7 +168,7 @@ class _LiquidNode(Component):
                             props.setdefault("p_vap", np.full(size, np.nan))[nodes] = saturation(props["T"][nodes])
                 for values in props.values():
                     values.flags.writeable = False
-                layout._liquid_props_memo = (p_all, h_all, dict(props))
+                layout._liquid_props_memo = (state, dict(props))
         v.output("T", v.prop("T"))
         v.output("rho", v.prop("rho"))
 

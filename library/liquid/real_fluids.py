@@ -174,6 +174,7 @@ class _PatchGrid:
     def __init__(self, x_edges, u_edges, coeff):
         self.x_edges, self.u_edges = x_edges, u_edges
         self.hx, self.hu = np.diff(x_edges), np.diff(u_edges)
+        self._x_inner = np.ascontiguousarray(x_edges[1:-1])
         cx, cu, nq = coeff.shape[:3]
         self.coeff = np.ascontiguousarray(coeff.transpose(0, 1, 3, 4, 2).reshape(cx, cu, 16, nq))
         self.h_coeff = np.ascontiguousarray(coeff[:, :, H])
@@ -185,31 +186,40 @@ class _PatchGrid:
         self._h_coeff_flat = self.h_coeff.reshape(cx * cu, 4, 4)
 
     def x_basis(self, x):
-        """(cell index, (n, 2, 4) basis): row 0 gives values, row 1 d/dx, for sum_m row[m] c[m, k]."""
-        i = np.minimum(np.maximum(np.searchsorted(self.x_edges, x, side="right") - 1, 0), len(self.hx) - 1)
-        return i, _basis((x - self.x_edges[i]) / self.hx[i], self.hx[i])
+        """(cell index, (n, 2, 4) basis, flat index of the cell row): row 0 of the basis gives values,
+        row 1 d/dx, for sum_m row[m] c[m, k]; cell (i, j) is flat index i * (u cells) + j."""
+        # the cell = the number of interior edges <= x: clamped to the first/last cell without
+        # further operations (and the method searchsorted, like take, costs less than np.searchsorted)
+        i = self._x_inner.searchsorted(x, side="right")
+        hx = self.hx[i]
+        return i, _basis((x - self.x_edges[i]) / hx, hx), i * self._cu
 
     def h_edges(self, xb):
         """h on every u-cell's left edge at each point's x: (n, u cells)."""
-        i, basis = xb
-        return (basis[:, :1] @ self.h_left[i])[:, 0]
+        i, basis, _ = xb
+        return (basis[:, :1] @ self.h_left.take(i, axis=0))[:, 0]
 
     def h_cubic(self, xb, j):
-        """Coefficients b[n, k] of the cubic h(s) on u-cell j at each point's x."""
-        i, basis = xb
-        return (basis[:, :1] @ self._h_coeff_flat.take(i * self._cu + j, axis=0))[:, 0]
+        """Coefficients b[n, k] of the cubic h(s) on u-cell j (an array, or one int for all points) at
+        each point's x."""
+        _, basis, row = xb
+        return (basis[:, :1] @ self._h_coeff_flat.take(row + j, axis=0))[:, 0]
 
     def evaluate(self, xb, j, s):
         """f, f_x, f_u (each (quantities, n)) on u-cells j at local coordinates s."""
-        i, basis = xb
+        _, basis, row = xb
         ub = _basis(s, self.hu[j])
-        products = (basis[:, [0, 1, 0], :, None] * ub[:, [0, 0, 1], None, :]).reshape(len(i), 3, 16)
-        m = products @ self._coeff_flat.take(i * self._cu + j, axis=0)  # (n, 3, quantities)
-        return m[:, 0].T, m[:, 1].T, m[:, 2].T
+        # the rows (x value, u value), (x slope, u value), (x value, u slope) of the tensor products,
+        # written in place (cheaper than gathering the basis rows by fancy indexing)
+        products = np.empty((len(s), 3, 4, 4))
+        np.multiply(basis[:, :, :, None], ub[:, :1, None, :], out=products[:, :2])
+        np.multiply(basis[:, :1, :, None], ub[:, 1:, None, :], out=products[:, 2:])
+        m = products.reshape(len(s), 3, 16) @ self._coeff_flat.take(row + j, axis=0)  # (n, 3, quantities)
+        return m.transpose(1, 2, 0)  # f, f_x, f_u
 
     def u_cell(self, u, lo, hi):
         """u-cell of u (searched between cells lo and hi) and the local coordinate s."""
-        j = np.minimum(np.maximum(np.searchsorted(self.u_edges, u, side="right") - 1, lo), hi)
+        j = np.minimum(np.maximum(self.u_edges.searchsorted(u, side="right") - 1, lo), hi)
         return j, (u - self.u_edges[j]) / self.hu[j]
 
 
@@ -222,8 +232,8 @@ class _XCubic:
         self.coeff = g @ _HERMITE.T  # (cells, 4): powers of t
 
     def __call__(self, xb):
-        i, basis = xb
-        return (basis[:, :1] @ self.coeff[i][:, :, None])[:, 0, 0]
+        i, basis, _ = xb
+        return (basis[:, :1] @ self.coeff.take(i, axis=0)[:, :, None])[:, 0, 0]
 
 
 def _basis(t, h):
@@ -232,15 +242,23 @@ def _basis(t, h):
     tc = np.minimum(np.maximum(t, 0.0), 1.0)  # = np.clip, without its Python-level overhead
     d = t - tc
     out = np.empty(t.shape + (2, 4))
-    out[:, 0, 0] = 1.0
+    out[:, :, 0] = _ONE_ZERO
     out[:, 0, 1] = t
-    out[:, 0, 2] = tc * (tc + 2 * d)
-    out[:, 0, 3] = tc * tc * (tc + 3 * d)
-    out[:, 1, 0] = 0.0
+    if d.any():  # some t outside [0, 1] (or NaN)
+        out[:, 0, 2] = tc * (tc + 2 * d)
+        out[:, 0, 3] = tc * tc * (tc + 3 * d)
+    else:  # the usual case, d = 0: the same numbers (tc + 0 = tc) with fewer operations
+        tt = tc * tc
+        out[:, 0, 2] = tt
+        out[:, 0, 3] = tt * tc
     out[:, 1, 1] = 1.0 / h
     out[:, 1, 2] = 2.0 * tc / h
     out[:, 1, 3] = 3.0 * tc * tc / h
     return out
+
+
+_ONE_ZERO = np.array([1.0, 0.0])  # the basis' constant column (value 1, slope 0)
+_HORNER_FACTORS = np.array([[[1.0], [2.0]], [[1.0], [3.0]]])  # (c2, 2 c2), (c3, 3 c3): see _solve_new
 
 
 class _Cubic1D:
@@ -257,9 +275,9 @@ class _Cubic1D:
         """(y, dy/dx) at x."""
         x = np.asarray(x, dtype=float)
         xc = np.minimum(np.maximum(x, self.x[0]), self.x[-1])  # np.clip without its overhead
-        i = np.minimum(np.maximum(np.searchsorted(self.x, xc, side="right") - 1, 0), len(self.x) - 2)
+        i = np.minimum(np.maximum(self.x.searchsorted(xc, side="right") - 1, 0), len(self.x) - 2)
         d = xc - self.x[i]
-        c = self.c[:, i]
+        c = self.c.take(i, axis=1)
         y = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
         dy = (3 * c[0] * d + 2 * c[1]) * d + c[2]
         dy = np.where(x < self.x[0], self.d0, np.where(x > self.x[-1], self.d1, dy))
@@ -268,14 +286,17 @@ class _Cubic1D:
     def value(self, x):
         """y at x (the first of `__call__`'s results, without computing the slope where it is not needed)."""
         x = np.asarray(x, dtype=float)
-        lo, hi = self.x[0], self.x[-1]
-        if not (np.all(x >= lo) and np.all(x <= hi)):  # outside (or NaN): the linear extension
-            return self(x)[0]
-        i = np.minimum(np.maximum(np.searchsorted(self.x, x, side="right") - 1, 0), len(self.x) - 2)
+        if not (x.size and self.x[0] <= x.min() and x.max() <= self.x[-1]):  # outside (or NaN, or empty)
+            return self(x)[0]  # the linear extension
+        return self.value_inside(x)
+
+    def value_inside(self, x):
+        """y at x (a float array) within [x[0], x[-1]]; the same numbers as `__call__`'s y there."""
+        # searchsorted(side="right") is >= 1 for x >= x[0]: only the last knot needs the clamp
+        i = np.minimum(self.x.searchsorted(x, side="right") - 1, len(self.x) - 2)
         d = x - self.x[i]
-        c = self.c[:, i]
-        y = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
-        return y  # = __call__'s y + dy (x - xc), x = xc inside: the same numbers
+        c0, c1, c2, c3 = self.c.take(i, axis=1)
+        return ((c0 * d + c1) * d + c2) * d + c3  # = __call__'s y + dy (x - xc), x = xc inside
 
 
 # ---------------------------------------------------------------------------------------------
@@ -447,6 +468,8 @@ class TabulatedFluid:
         self._nl, self._nu = nul, coeff.shape[1]  # liquid-side cells are 0 .. nl-1
         self._T_seam = _XCubic(self._grid.x_edges, *seam(self._grid.x_edges))
         self._ln_p_vp = _Cubic1D(nodes["T_vp"], nodes["ln_p_vp"])
+        # temperatures where saturation_pressure is the plain spline (no extension, no NaN)
+        self._T_vp_range = (float(self._ln_p_vp.x[0]), min(float(self._ln_p_vp.x[-1]), self.T_critical))
         # enthalpy bounds of the table over its whole pressure range (h(p, T_min) and h(p, T_max)
         # depend on p: for hydrogen at 300 K, h(10 MPa) exceeds h(0.1 MPa) by 47 kJ/kg)
         p_sweep = np.geomspace(self.p_min, self.p_max, 64)
@@ -475,63 +498,99 @@ class TabulatedFluid:
 
     def _T(self, j, s, T_s):
         u = self._grid.u_edges[j] + s * self._grid.hu[j]
-        return np.where(u <= 1.0, self.T_min + u * (T_s - self.T_min), T_s + (u - 1.0) * (self.T_max - T_s))
+        liquid = u <= 1.0
+        if liquid.all():  # the usual case: the vapour-side formula is not needed
+            return self.T_min + u * (T_s - self.T_min)
+        return np.where(liquid, self.T_min + u * (T_s - self.T_min), T_s + (u - 1.0) * (self.T_max - T_s))
 
     def _h_saturated_liquid(self, xb):
-        c0, c1, c2, c3 = self._grid.h_cubic(xb, np.full(len(xb[0]), self._nl - 1)).T
+        c0, c1, c2, c3 = self._grid.h_cubic(xb, self._nl - 1).T
         return ((c3 + c2) + c1) + c0  # the cubic at s = 1 in h_from_T's Horner order: same rounding
 
     def _solve(self, x, h):
-        """Table state at (x = ln p, h): x basis, u-cell j, local s, vapour side, two-phase band.
+        """Table state at (x = ln p, h): x basis, u-cell j, local s, vapour side, two-phase band, the
+        seam enthalpies h_l and h_v, and whether any point is in the band.
 
         At each point's x, h is a piecewise cubic in u: the cell is found from the cell-edge values,
         then Newton runs on that cell's cubic (bracketed fallback; beyond the grid the extension is
         linear and solved in one step). The last call's result is kept: the state checks at an output
         time (`out_of_range`, `boiling`) ask about the states whose properties were just computed."""
-        last = self.__dict__.get("_last_solve")
-        if last is not None and np.array_equal(last[0], x) and np.array_equal(last[1], h):
-            return last[2]
+        found = self._last_solve_at(x, h)
+        if found is not None:
+            return found
         result = self._solve_new(x, h)
-        self._last_solve = (np.array(x, copy=True), np.array(h, copy=True), result)
+        self._last_solve = ((x.tobytes(), h.tobytes()), result)
         return result
 
+    def _last_solve_at(self, x, h):
+        """The kept `_solve` result if it was computed at these very (x, h) (compared bit for bit:
+        cheaper than np.array_equal, and equal bits give equal results), else None."""
+        last = self.__dict__.get("_last_solve")
+        if last is not None and last[0] == (x.tobytes(), h.tobytes()):
+            return last[1]
+        return None
+
     def _solve_new(self, x, h):
+        """`_solve` without the kept result; also returns whether any point is in the two-phase band.
+        The work of a side of the seam, of the band and of the extrapolation beyond the grid is skipped
+        when no point needs it (calls on a few points cost numpy's per-operation overhead, not
+        arithmetic); the numbers are those of the general formulas."""
         xb = self._grid.x_basis(x)
         left = self._grid.h_edges(xb)  # (n, cells)
         nl = self._nl
         h_l, h_v = self._h_saturated_liquid(xb), left[:, nl]
         vapour = h > h_l
         band = vapour & (h < h_v)
-        vapour &= ~band
+        any_band = bool(band.any())
+        if any_band:
+            vapour &= ~band
+        # u-cell: from the number of cell left edges at or below h on the point's side of the seam
         hc = h[:, None]
-        j = np.where(vapour, np.maximum(nl - 1 + np.sum(left[:, nl:] <= hc, axis=1), nl),
-                     np.minimum(np.maximum(np.sum(left[:, :nl] <= hc, axis=1) - 1, 0), nl - 1))
-        c0, c1, c2, c3 = self._grid.h_cubic(xb, j).T
-        h0, h1 = c0, c0 + c1 + c2 + c3
-        s = (h - h0) / np.where(h1 != h0, h1 - h0, 1.0)
+        n_vapour = np.count_nonzero(vapour)
+        if n_vapour:
+            j = j_vapour = np.maximum(nl - 1 + (left[:, nl:] <= hc).sum(axis=1), nl)
+        if n_vapour < len(h) or not n_vapour:  # (no point at all: the liquid branch, on empty arrays)
+            j = np.minimum(np.maximum((left[:, :nl] <= hc).sum(axis=1) - 1, 0), nl - 1)
+            if n_vapour:  # points on both sides
+                j = np.where(vapour, j_vapour, j)
+        coefficients = self._grid.h_cubic(xb, j)
+        c0, c1, c2, c3 = coefficients.T
+        h1 = c0 + c1 + c2 + c3
+        dh = h - c0
+        s = dh / np.where(h1 != c0, h1 - c0, 1.0)
         inside = (s >= -1e-9) & (s <= 1.0 + 1e-9)  # h on a cell edge may round to just outside it
-        s = np.where(inside, np.minimum(np.maximum(s, 0.0), 1.0),
-                     np.where(s < 0.0, (h - h0) / c1, 1.0 + (h - h1) / (c1 + 2 * c2 + 3 * c3)))
-        if not np.all(inside | (j == 0) | (j == self._nu - 1) | band):  # pragma: no cover - table bug
-            raise DomainError(f"{self.name}: enthalpy not monotonic in the table")
-        c3_3, c2_2 = 3 * c3, 2 * c2  # (3 c3) s as in `3 * c3 * s`: the same numbers, computed once
+        s_inside = np.minimum(np.maximum(s, 0.0), 1.0)
+        if inside.all():  # the usual case: no point beyond the grid
+            s = s_inside
+        else:
+            s = np.where(inside, s_inside, np.where(s < 0.0, dh / c1, 1.0 + (h - h1) / (c1 + 2 * c2 + 3 * c3)))
+            if not np.all(inside | (j == 0) | (j == self._nu - 1) | band):  # pragma: no cover - table bug
+                raise DomainError(f"{self.name}: enthalpy not monotonic in the table")
+        # rows (c2, 2 c2) and (c3, 3 c3): Horner's scheme for the cubic and its slope in one pass of
+        # 2-row operations, the same numbers as ((c3 s + c2) s + c1) and ((3 c3 s + 2 c2) s + c1)
+        (c2_rows, c3_rows) = coefficients.T[2:, None, :] * _HORNER_FACTORS
         # Each point stops at its own convergence (it keeps the s of the step that was <= 1e-9), so a
         # point's result does not depend on the other points of the call: the properties of a batch are
         # those of its points called one by one, to the last bit (a Jacobian's perturbed nodes are
         # computed in one call: hitecc.assembly.partial).
         active = inside.copy()  # the points outside the grid were solved in closed form above
         for _ in range(8):  # plain Newton, clipped to the cell: converges in 2-4 steps on these cubics
-            r = ((c3 * s + c2) * s + c1) * s + c0 - h
-            step = r / ((c3_3 * s + c2_2) * s + c1)
+            rows = c3_rows * s
+            rows += c2_rows
+            rows *= s
+            rows += c1  # rows[0]: (c3 s + c2) s + c1, rows[1]: the slope (3 c3 s + 2 c2) s + c1
+            r = rows[0] * s + c0 - h
+            step = r / rows[1]
             s = np.where(active, np.minimum(np.maximum(s - step, 0.0), 1.0), s)
             active &= ~(np.abs(step) <= 1e-9)  # quadratic convergence: s is now exact to rounding (NaN: not)
             if not active.any():
                 break
         else:
             s = self._bracketed(c0, c1, c2, c3, h, s, active)
-        s = np.where(band, 0.0, s)
-        j = np.where(band, nl, j)  # the band's u = 1 (vapour edge); values come from `_band`
-        return xb, j, s, vapour, band, h_l, h_v
+        if any_band:
+            s = np.where(band, 0.0, s)
+            j = np.where(band, nl, j)  # the band's u = 1 (vapour edge); values come from `_band`
+        return xb, j, s, vapour, band, h_l, h_v, any_band
 
     def _bracketed(self, c0, c1, c2, c3, h, s, active):
         """Newton with bisection safeguard on [0, 1] for the `active` points (the fallback of `_solve`;
@@ -566,17 +625,19 @@ class TabulatedFluid:
         """T, rho, drho_dp (at constant h), drho_dh (at constant p), cp, mu, k at (p, h)."""
         shape, (p, h) = self._flat(p, h)
         x = self._x(p)
-        xb, j, s, vapour, band, h_l, h_v = self._solve(x, h)
+        xb, j, s, vapour, band, h_l, h_v, any_band = self._solve(x, h)
         f, fx, fu = self._grid.evaluate(xb, j, s)
         # through u(x, h): du/dx|h = -h_x/h_u, du/dh|x = 1/h_u
         q, q_x, q_h = f[1:], fx[1:] - fu[1:] * (fx[0] / fu[0]), fu[1:] / fu[0]
         T_s = self._T_seam(xb)
         T = self._T(j, s, T_s)
-        if np.any(band):
+        if any_band:
             q, q_x, q_h, T = self._band(xb, h, band, h_l, h_v, q, q_x, q_h, T, T_s)
         rho = np.exp(q[0])
         out = {"T": T, "rho": rho, "drho_dp": rho * q_x[0] / p, "drho_dh": rho * q_h[0],  # dx/dp = 1/p
                "cp": np.exp(q[1]), "mu": np.exp(q[2]), "k": np.exp(q[3])}
+        if shape == T.shape:  # 1-d input (the common case): the arrays have its shape already
+            return out
         return {key: value.reshape(shape) for key, value in out.items()}
 
     def _band(self, xb, h, band, h_l, h_v, q, q_x, q_h, T, T_s):
@@ -607,6 +668,9 @@ class TabulatedFluid:
         """Vapour pressure p_sat(T) [Pa] (tabulated); NaN above the critical temperature, where
         there is none (so a check `p < p_sat(T)` is False for supercritical fluid)."""
         T = np.asarray(T, dtype=float)
+        lo, hi = self._T_vp_range
+        if T.ndim == 1 and T.size and lo <= T.min() and T.max() <= hi:  # the usual case: all within the table
+            return np.exp(self._ln_p_vp.value_inside(T))  # (the general formulas give these numbers there)
         p = np.exp(self._ln_p_vp.value(np.minimum(T, self.T_critical)))
         return np.where(T <= self.T_critical, p, np.nan)
 
@@ -616,9 +680,9 @@ class TabulatedFluid:
         single-phase state and is not flagged.)"""
         shape, (p, h) = self._flat(p, h)
         x = self._x(p)
-        last = self.__dict__.get("_last_solve")
-        if last is not None and np.array_equal(last[0], x) and np.array_equal(last[1], h):
-            h_l, h_v = last[2][5], last[2][6]  # the same numbers as below, from `_solve` at this state
+        last = self._last_solve_at(x, h)
+        if last is not None:
+            h_l, h_v = last[5], last[6]  # the same numbers as below, from `_solve` at this state
         else:
             xb = self._grid.x_basis(x)
             h_l, h_v = self._h_saturated_liquid(xb), self._grid.h_edges(xb)[:, self._nl]
