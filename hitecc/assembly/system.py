@@ -84,7 +84,8 @@ class System:
         self._event_groups = [g for g in self.other_groups if g.event_ids]
         self._events_need_all = any(g.event_ids for g in self.node_groups)
         # ... and those node groups' properties that the event groups' ports read
-        event_domains = {d for g in self._event_groups for d in g.port_domain.values()}
+        event_domains = {domain for g in self._event_groups for port, domain in g.port_domain.items()
+                         if g.cls.event_ports is None or port in g.cls.event_ports}
         self._event_property_groups = [g for g in self.node_groups if g.domain in event_domains]
         self._last_residual = None  # (t, y, yd, discrete state, F) of the last `residual` call
         self._switched_groups = [g for g in layout.groups if len(g.cls.modes) > 1]
@@ -220,6 +221,7 @@ class System:
         if layout.design_unknowns:  # frozen design point: its parameters written first, as in `evaluate`
             design.apply(layout, y)
         ctx = EvalContext(layout, t, y, yd, True, False)
+        ctx.events_only = True
         for g in self._event_property_groups:
             g.component.properties(View(ctx, g))
         for g in self._event_groups:

@@ -44,6 +44,8 @@ class EvalContext:
             layout._schedule_memo = (self.t, self.schedule_values)
         self.mode_values = layout.global_mode_values()
         self.events = np.full(layout.n_events, -1.0) if want_events else None
+        # an evaluation for the event functions alone (System._component_events): see Component.event_ports
+        self.events_only = False
         # Inside Newton only promoted outputs are needed; the rest are for recording.
         self.want_outputs = want_outputs
         # recording evaluations also sum the port flows leaving each node (positive parts) in the
@@ -84,6 +86,7 @@ class EvalContext:
         ctx.schedule_values = base.schedule_values
         ctx.mode_values = base.mode_values
         ctx.events = None
+        ctx.events_only = False
         ctx.want_outputs = False
         ctx.outflow = None
         ctx.flow_log = {}

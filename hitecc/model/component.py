@@ -37,6 +37,11 @@ class Component:
     outputs: ClassVar[dict[str, Output]] = {}
     modes: ClassVar[tuple[str, ...]] = ("normal",)
     events: ClassVar[dict[str, Event]] = {}
+    # The ports whose node properties the event functions read (None: all ports). An evaluation for
+    # the event functions alone (`v.ctx.events_only`) runs the properties of those nodes only, and a
+    # kernel may then skip whatever its events do not need (its residuals, flows and outputs are
+    # discarded there).
+    event_ports: ClassVar[tuple[str, ...] | None] = None
     # The input a `control:` annotation on this element writes to.
     actuated: ClassVar[str | None] = None
 

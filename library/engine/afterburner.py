@@ -90,10 +90,17 @@ class AfterburnerStage(Component):
                "blowout_margin": Output("1", 0.1)}
     sizing = {"peak_fuel_flow": ("max", "w_fuel"), "peak_heat_release": ("max", "heat_release")}
 
+    # light-off and blow-out read the inlet gas only (not the fuel manifold): an evaluation for the
+    # events alone skips the combustor and the fuel's properties
+    event_ports = ("a",)
+
     def evaluate(self, v) -> None:
         pa = v.port("a")
         m, w = v["m_dot"], v["w_fuel"]
         lit = v.mode == LIT
+        if v.ctx.events_only:
+            self.margins(v, m, w, lit)
+            return
         m_eps = FLOW_EPS * v["m_nominal"]
         theta = ((pa.Pt / v["Pt_ref"]) ** 1.75 * np.exp((pa.Tt - v["Tt_ref"]) / LOADING_T)
                  * v["m_ref"] / np.maximum(np.abs(m), m_eps))
@@ -103,22 +110,29 @@ class AfterburnerStage(Component):
         # evaluation that wants neither skips them (and the local fuel-air ratio they need)
         promoted = v.group.promoted_outputs
         margins = v.ctx.events is not None or v.ctx.want_outputs or bool(promoted & MARGIN_OUTPUTS)
-        if margins or "far_local" in promoted:
-            far_local = local_far(v, m, w)
-            v.output("far_local", far_local)
         if margins:
-            light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
-                                              pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,
-                                              1.0 - far_local / v["far_rich"]])
-            blow_margin = np.maximum(v["far_blowout"] / np.maximum(far_local, 1e-12) - 1.0,
-                                     v["Pt_blowout"] / pa.Pt - 1.0)
-            v.event("light_off", np.where(lit, -1.0, light_margin))
-            v.event("blow_out", np.where(lit, blow_margin, -1.0))
-            v.output("light_off_margin", light_margin)
-            v.output("blowout_margin", blow_margin)
+            self.margins(v, m, w, lit)
+        elif "far_local" in promoted:
+            v.output("far_local", local_far(v, m, w))
         v.output("lit", lit.astype(float))
         v.output("eta", eta)
         v.output("heat_release", eta * w * lhv)
+
+    @staticmethod
+    def margins(v, m, w, lit) -> None:
+        """The light-off and blow-out margins (events and outputs) and the local fuel-air ratio."""
+        pa = v.port("a")
+        far_local = local_far(v, m, w)
+        v.output("far_local", far_local)
+        light_margin = np.minimum.reduce([(w - v["w_min"]) / v["w_nominal"], pa.Pt / v["Pt_min"] - 1.0,
+                                          pa.Tt / v["Tt_min"] - 1.0, far_local / v["far_lean"] - 1.0,
+                                          1.0 - far_local / v["far_rich"]])
+        blow_margin = np.maximum(v["far_blowout"] / np.maximum(far_local, 1e-12) - 1.0,
+                                 v["Pt_blowout"] / pa.Pt - 1.0)
+        v.event("light_off", np.where(lit, -1.0, light_margin))
+        v.event("blow_out", np.where(lit, blow_margin, -1.0))
+        v.output("light_off_margin", light_margin)
+        v.output("blowout_margin", blow_margin)
 
     @staticmethod
     def efficiency_rate(v) -> np.ndarray:
