@@ -3,9 +3,10 @@
 Run:  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python tests/bench/bench_networks.py [--repeat 3]
 Prints one JSON document: per network, sim_time_s, timing (best of the repeats by
 total_s), the real-time factor sim_time_s / timing.total_s, solver statistics and the wall time
-per residual evaluation. For the networks in BREAKDOWN (the fuel/thermal system, whose real-time
-target is 10) it also gives `evaluation_us`: the cost of one residual evaluation at the trimmed
-state, split by component group (properties and evaluate kernels), most expensive first.
+per residual evaluation. For the networks in BREAKDOWN (those with a real-time target of 10) it
+also gives `evaluation_us`: the cost of one residual evaluation near the trimmed state (a new state
+each time, as in Newton), split by component group (properties and evaluate kernels), most
+expensive first.
 Imports are excluded from timing (they happen once, before the first run).
 """
 
@@ -23,7 +24,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 # networks whose per-group evaluation cost is reported (the ones being tuned for real time)
-BREAKDOWN = ("fuel_thermal", "fuel_thermal_h2", "nozzle_flap_actuator", "inlet_actuators")
+BREAKDOWN = ("fuel_thermal", "fuel_thermal_h2", "nozzle_flap_actuator", "inlet_actuators", "turbojet")
 
 
 def run_one(path: Path, workdir: Path) -> dict:
@@ -37,28 +38,33 @@ def run_one(path: Path, workdir: Path) -> dict:
 
 
 def evaluation_breakdown(path: Path, repeat: int = 200) -> dict:
-    """Mean wall time [us] of one residual evaluation at the trimmed state, by component group."""
+    """Mean wall time [us] of one residual evaluation near the trimmed state, by component group.
+
+    Every evaluation is at a new state (the trimmed one moved by ~1e-9 of the nominal scales), as in
+    a Newton iteration: memoised properties and map values would hide their cost (the memos hold more
+    than one entry, so even two alternating states hit them). `residual_us` is System.evaluate's
+    time; the groups are timed in a second pass over other new states, kernel by kernel."""
+    import numpy as np
+
     from hitecc.assembly.view import EvalContext, View
     from hitecc.simulate import Simulation
 
     sim = Simulation.from_file(path)
     system = sim.system
     y0, yd = sim.trim(0.0)
-    # alternate with a slightly moved state, so that no kernel sees the same state twice in a row
-    # (memoised fluid properties would hide their cost)
-    states = (y0, y0 + 1e-9 * system.scale)
+    rng = np.random.default_rng(0)
+    states = [y0 + 1e-9 * system.scale * rng.standard_normal(system.n) for _ in range(2 * repeat)]
     t = 0.0
     costs: dict[str, float] = {}
 
     def add(key, t0):
         costs[key] = costs.get(key, 0.0) + time.perf_counter() - t0
 
-    total = 0.0
-    for k in range(repeat):
-        y = states[k % 2]
-        t_all = time.perf_counter()
+    t_all = time.perf_counter()
+    for y in states[:repeat]:
         system.evaluate(t, y, yd, want_outputs=False)
-        total += time.perf_counter() - t_all
+    total = time.perf_counter() - t_all
+    for y in states[repeat:]:
         t0 = time.perf_counter()
         ctx = EvalContext(system.layout, t, y, yd, False, False)
         add("context", t0)
