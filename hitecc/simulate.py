@@ -167,6 +167,11 @@ class Simulation:
     # -- steady -------------------------------------------------------------
     def newton_options(self) -> NewtonOptions:
         s = self.network.solver
+        if self.system.cheap_jacobians():
+            # a Jacobian costs about one evaluation (all its columns in one replica evaluation): a slow
+            # quasi-Newton step is not worth a second one before the factorisation is replaced
+            return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter, inherited_reuse_ratio=0.1,
+                                 slow_steps_to_refresh=1)
         return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter)
 
     def trim(self, t: float = 0.0, lu_cache: dict | None = None):

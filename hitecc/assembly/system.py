@@ -257,6 +257,10 @@ class System:
                 return None
         return self._batched_fd
 
+    def cheap_jacobians(self) -> bool:
+        """Whether a Jacobian costs about one evaluation here (its columns in one replica evaluation)."""
+        return self._batched() is not None
+
     def _try_batched(self, compute):
         """compute(BatchedFD) if there is one (counted as one evaluation), else None; None too if a
         column's point is out of domain (the colour by colour path then steps the other way there)."""

@@ -43,6 +43,8 @@ class NewtonOptions:
     # the same for a factorisation inherited from an earlier solve (lu_cache), which good Broyden updates
     # improve: a slow step costs one evaluation where a new Jacobian costs its colours + 1
     inherited_reuse_ratio: float = 0.5
+    # an inherited factorisation is replaced after this many slow steps in a row (or one slow damped step)
+    slow_steps_to_refresh: int = 2
     quasi_newton: bool = True  # the Broyden updates of an inherited factorisation (else a plain chord)
     max_backtracks: int = 12
     watchdog_steps: int = 3  # non-monotone full steps allowed when the line search fails
@@ -171,7 +173,7 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
     # Newton does, to well below the tolerance
     quasi = _Broyden(lu, zs, rs) if lu is not None and opt.quasi_newton else None
     fresh = False  # is the factorisation from the current iterate?
-    was_slow = False  # did the last step with an inherited factorisation reduce ||F|| only slowly?
+    slow_steps = 0  # steps in a row with an inherited factorisation that reduced ||F|| only slowly
     watchdog = opt.watchdog_steps
     norm = _norm(r, rs)
     for _ in range(opt.max_iter):
@@ -236,9 +238,9 @@ def _newton(fun, jac, z0, zs, rs, lower, upper, opt: NewtonOptions, stats: Newto
             # damped or followed another slow one (one slow step is common on a quasi-Newton iteration's way
             # to superlinear convergence)
             slow = ratio > opt.inherited_reuse_ratio
-            if ratio > 0.9 or (slow and (was_slow or lam < 1.0)):
+            slow_steps = slow_steps + 1 if slow else 0
+            if ratio > 0.9 or (slow and (slow_steps >= opt.slow_steps_to_refresh or lam < 1.0)):
                 lu = None
-            was_slow = slow
     raise SolverError(f"no convergence in {opt.max_iter} iterations", y=z)
 
 
