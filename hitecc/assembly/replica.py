@@ -161,8 +161,12 @@ class Replica:
 
 # A replica pays while its evaluation costs about one of the network's (numpy's per-call cost dominates);
 # above this many replica unknowns the arrays' length starts to count and the partial evaluations (each
-# colour re-running only the groups it reaches: hitecc.assembly.partial) cost less.
-MAX_REPLICA_UNKNOWNS = 20000
+# colour re-running only the groups it reaches: hitecc.assembly.partial) cost less (a 1266-unknown pipe
+# grid's 13 copies, 16458 unknowns, took 3x the colour-by-colour Jacobian).
+MAX_REPLICA_UNKNOWNS = 5000
+# Nor does it pay where the analytic blocks leave fewer finite-difference colours than this (the
+# replica measures every entry, so it would trade analytic entries for differences at no gain).
+MIN_COLOURS = 2
 
 
 class BatchedFD:
@@ -173,7 +177,11 @@ class BatchedFD:
     of the system's own Jacobians, so the result stands in for them."""
 
     def __init__(self, system):
-        """Raises ValueError where a replica would not pay (see MAX_REPLICA_UNKNOWNS) or cannot be mapped."""
+        """Raises ValueError where a replica would not pay (MAX_REPLICA_UNKNOWNS, MIN_COLOURS) or cannot
+        be mapped."""
+        own = system.fd_full.n_colours + system.fd_diff.n_colours
+        if own < MIN_COLOURS:
+            raise ValueError(f"the Jacobian has {own} finite-difference colour(s) besides its analytic blocks")
         self.fy = ColouredFD(system.pattern)
         self.fyd = ColouredFD(system.pattern, system.differential)
         self.copies = 1 + self.fy.n_colours + self.fyd.n_colours

@@ -75,7 +75,10 @@ def test_batched_jacobians_match_the_colour_by_colour_ones(path):
         system.residual(t, y, yd)
     except DomainError:
         pytest.skip("the point is out of domain")
-    assert system._batched() is not None, system.batched_unavailable
+    if system._batched() is None:  # a fully analytic Jacobian: nothing to batch
+        assert "finite-difference colour" in system.batched_unavailable, system.batched_unavailable
+        assert system.fd_full.n_colours + system.fd_diff.n_colours < replica_module.MIN_COLOURS
+        return
     batched = (*system.jacobians(t, y, yd), system.mixed_jacobian(t, y, yd, system.differential))
     system.batched_jacobians = False
     plain = (*system.jacobians(t, y, yd), system.mixed_jacobian(t, y, yd, system.differential))
@@ -109,8 +112,9 @@ def test_a_replica_too_large_is_not_built(monkeypatch):
 
 
 def test_a_point_out_of_domain_falls_back_to_colour_by_colour(monkeypatch):
-    system = Simulation.from_file(NETWORKS[0].parent / "liquid_loop.yaml").system
+    system = Simulation.from_file(NETWORKS[0].parent / "pi_heater.yaml").system
     y, yd = system.initial_y.copy(), np.zeros(system.n)
+    assert system._batched() is not None
 
     def out_of_domain(self, t, Y, YD):
         raise DomainError("a column's point is out of domain")
