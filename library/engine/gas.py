@@ -104,11 +104,12 @@ def port_gas(v, port: str):
 
 
 def by_section(v, port: str, fn, n: int, *arrays) -> np.ndarray:
-    """fn(gas, *arrays[sel]) evaluated per section of `port`'s node and gathered into one array."""
+    """fn(gas, *arrays[sel]) evaluated per section of `port`'s node and gathered into one array (with one
+    section, fn's own array: read-only if fn memoises it)."""
     groups = port_gas(v, port)
     if len(groups) == 1:
         value = np.asarray(fn(groups[0][0], *arrays), dtype=float)
-        return value.copy() if value.shape == (n,) else value * np.ones(n)
+        return value if value.shape == (n,) else value * np.ones(n)
     out = np.empty(n)
     for gas, sel in groups:
         out[sel] = fn(gas, *(np.broadcast_to(a, (n,))[sel] for a in arrays))

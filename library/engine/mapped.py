@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from hitecc.errors import InputError, did_you_mean
-from hitecc.library.gas.thermo.memo import Memo, key_of
+from hitecc.library.gas.thermo.memo import Memo
 from hitecc.library.maps import ScaledMap, SubIdleExtension, design_scalars, library_map, load_map
 from hitecc.library.maps.mapfile import LIBRARY
 
@@ -84,7 +84,7 @@ def scaled_maps(group, kind: str, params_fixed: bool = False) -> list[tuple[Scal
         return cached[1]
     # the design values may be varied by a design-point solve: the scalars follow them
     p = group.params
-    key_all = tuple(np.concatenate([np.asarray(p[k], dtype=float) for k in DESIGN_KEYS]).tolist())
+    key_all = [np.asarray(p[k], dtype=float).tolist() for k in DESIGN_KEYS]
     cached = group.cache.get("maps")
     if cached is not None and cached[0] == key_all:
         return cached[1]
@@ -122,10 +122,12 @@ MAP_FIELDS = ("flow", "PR", "eff", "outside_speed", "outside_line")
 
 
 def _map_values(smap: ScaledMap, speed: np.ndarray, line: np.ndarray) -> tuple[np.ndarray, ...]:
-    key = (smap, key_of(speed), key_of(line))
+    speed = np.asarray(speed, dtype=float)
+    line = np.asarray(line, dtype=float)
+    key = (smap, speed.tobytes() + line.tobytes())  # exact: two 1-d arrays of one length
     found = _map_memo.get(key)
     if found is None:
-        found = smap.values(np.asarray(speed, dtype=float), np.asarray(line, dtype=float))
+        found = smap.values(speed, line)
         for x in found:
             x.flags.writeable = False  # shared by the evaluations that hit this entry
         _map_memo.put(key, found)
@@ -134,10 +136,14 @@ def _map_values(smap: ScaledMap, speed: np.ndarray, line: np.ndarray) -> tuple[n
 
 def evaluate_maps(group, kind: str, speed: np.ndarray, line: np.ndarray,
                   params_fixed: bool = False) -> dict[str, np.ndarray]:
-    """Scaled map values per instance (flow, PR, eff) and the off-map distances."""
+    """Scaled map values per instance (flow, PR, eff) and the off-map distances (for a group on one map, the
+    memo's read-only arrays)."""
+    found = scaled_maps(group, kind, params_fixed)
+    if len(found) == 1 and found[0][1].size == group.n:  # one map for the whole group: its values as they are
+        return dict(zip(MAP_FIELDS, _map_values(found[0][0], speed, line), strict=True))
     n = group.n
     out = {k: np.empty(n) for k in MAP_FIELDS}
-    for smap, idx in scaled_maps(group, kind, params_fixed):
+    for smap, idx in found:
         for k, values in zip(MAP_FIELDS, _map_values(smap, speed[idx], line[idx]), strict=True):
             out[k][idx] = values
     return out

@@ -26,12 +26,13 @@ from hitecc.library.engine.mapped import (
     sub_idle_extensions,
     sub_idle_extensions_of,
 )
-from hitecc.library.engine.transport import FLOW_EPS, carry, work_transfer
-from hitecc.library.gas.thermo.memo import Memo, key_of
+from hitecc.library.engine.transport import FLOW_EPS, work_transfer
+from hitecc.library.gas.thermo.memo import Memo
 from hitecc.library.maps.subidle_turbine import TurbineSubIdleExtension
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
+from hitecc.model.smooth import upwind
 
 SPEED_EPS = 1e-3  # fraction of the design speed below which torque fades to zero
 
@@ -67,13 +68,12 @@ TURBINE_SUB_IDLE_PARAMS = {
 }
 
 
-def corrected(v, pa) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(relative corrected speed, theta, delta) at the inlet."""
+def corrected(v, pa) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(relative corrected speed, theta, sqrt(theta), delta) at the inlet."""
     theta = pa.Tt / T_STD
-    delta = pa.Pt / P_STD
-    omega = v.port("shaft").omega
+    root_theta = np.sqrt(theta)
     n_design = v["design_speed"] / np.sqrt(v["design_Tt"] / T_STD)
-    return omega / np.sqrt(theta) / n_design, theta, delta
+    return v.port("shaft").omega / root_theta / n_design, theta, root_theta, pa.Pt / P_STD
 
 
 def shaft_torque(v, power: np.ndarray) -> np.ndarray:
@@ -88,13 +88,13 @@ _isentropic_memo = Memo(64)
 def _isentropic_h(gas, T1, p1, pr, far):
     """h(T2, far), s(T2, pr p1) = s(T1, p1). A frozen gas's T2 depends on (T1, pr, far) only, so it is
     evaluated at p1 = 1 (same T2 to round-off, a function of those three alone) and memoised on their
-    exact bytes (library/gas/thermo/memo.py): a finite-difference column that moves a pressure or the
+    exact bytes (as library/gas/thermo/memo.py): a finite-difference column that moves a pressure or the
     flow, but not the map's pressure ratio, reuses it (identical numbers). The equilibrium gas needs
     the pressures themselves."""
     if gas.needs_pressure:
         p2 = pr * p1
         return gas.h(gas.isentropic_T(T1, p1, p2, far), far, p2)
-    key = (gas, key_of(T1), key_of(pr), key_of(far))
+    key = (gas, T1.tobytes() + pr.tobytes() + far.tobytes())  # exact: 1-d arrays of one length
     h = _isentropic_memo.get(key)
     if h is None:
         h = np.asarray(gas.h(gas.isentropic_T(T1, 1.0, pr, far), far), dtype=float)
@@ -112,7 +112,7 @@ def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
     """Port flows of a turbomachine: m_dot through, enthalpy gaining dh per kg, composition carried."""
     m_eps = FLOW_EPS * v["design_flow"]
     H_a, H_b = work_transfer(v, m, dh, m_eps)
-    _, m_fuel = carry(v, m, m_eps)
+    m_fuel = upwind(m, v.port("a").x, v.port("b").x, m_eps)  # the composition half of `carry`
     v.flow("a", m_dot=m, H_dot=H_a, m_fuel=m_fuel)
     v.flow("b", m_dot=-m, H_dot=-H_b, m_fuel=-m_fuel)
 
@@ -134,23 +134,24 @@ class _MappedMachine(Component):
         scaled_maps(group, cls.map_kind)
 
     def sub_idle_point(self, v, extension):
-        """(port a, corrected speed, theta, delta, map values, extension values, m_dot) of an evaluation
-        with the sub-idle extension: `extension` is evaluate_sub_idle or evaluate_turbine_sub_idle."""
+        """(port a, corrected speed, theta, sqrt(theta), delta, map values, extension values, m_dot) of an
+        evaluation with the sub-idle extension: `extension` is evaluate_sub_idle or evaluate_turbine_sub_idle."""
         pa = v.port("a")
-        speed, theta, delta = corrected(v, pa)
+        speed, theta, root_theta, delta = corrected(v, pa)
         line = v[self.line_name]
         at = evaluate_maps(v.group, self.map_kind, speed, line, params_fixed=v.params_fixed)
-        return pa, speed, theta, delta, at, extension(v.group, speed, line, at, params_fixed=v.params_fixed), v["m_dot"]
+        sub = extension(v.group, speed, line, at, params_fixed=v.params_fixed)
+        return pa, speed, theta, root_theta, delta, at, sub, v["m_dot"]
 
     def operating_point(self, v):
-        """(inlet port, relative corrected speed, corrected-flow factor sqrt(theta)/delta, map values, m_dot);
-        writes the flow residual."""
+        """(inlet port, relative corrected speed, sqrt(theta), delta, map values, m_dot); writes the flow
+        residual."""
         pa = v.port("a")
-        speed, theta, delta = corrected(v, pa)
+        speed, _, root_theta, delta = corrected(v, pa)
         at = evaluate_maps(v.group, self.map_kind, speed, v[self.line_name], params_fixed=v.params_fixed)
         m = v["m_dot"]
-        v.residual("flow", m - at["flow"] * delta / np.sqrt(theta))
-        return pa, speed, np.sqrt(theta) / delta, at, m
+        v.residual("flow", m - at["flow"] * delta / root_theta)
+        return pa, speed, root_theta, delta, at, m
 
     @staticmethod
     def common_outputs(v, at, power, torque) -> None:
@@ -213,22 +214,22 @@ class Compressor(_MappedMachine):
         if sub_idle:
             self.evaluate_sub_idle(v)
             return
-        pa, Nc, correction, at, m = self.operating_point(v)
-        v.residual("pressure", v.port("b").Pt - at["PR"] * pa.Pt)
-        far = _far(pa)
-        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, at["PR"], far)
-        h_out = pa.h + (h_is - pa.h) / at["eff"]
-        power = m * (h_out - pa.h)
+        pa, Nc, root_theta, delta, at, m = self.operating_point(v)
+        PR, Pt, h = at["PR"], pa.Pt, pa.h
+        v.residual("pressure", v.port("b").Pt - PR * Pt)
+        h_is = isentropic_h(v, "a", pa.Tt, Pt, PR, _far(pa))
+        dh = (h + (h_is - h) / at["eff"]) - h
+        power = m * dh
         torque = shaft_torque(v, power)
-        flow_through(v, m, h_out - pa.h)
+        flow_through(v, m, dh)
         v.flow("shaft", torque=torque)
         if v.ctx.want_outputs or v.group.promoted_outputs:
-            wc = m * correction
+            wc = m * (root_theta / delta)
             if v.ctx.want_outputs or "surge_margin" in v.group.promoted_outputs:
                 # a second map evaluation (on the surge line): only when it is read, not for a promoted Nc
                 sm = np.empty(v.n)
                 for smap, idx in scaled_maps(v.group, self.map_kind):
-                    sm[idx] = smap.surge_margin(Nc[idx], wc[idx], at["PR"][idx])
+                    sm[idx] = smap.surge_margin(Nc[idx], wc[idx], PR[idx])
                 v.output("surge_margin", sm)
             v.output("Nc", Nc)
             v.output("Wc", wc)
@@ -237,8 +238,7 @@ class Compressor(_MappedMachine):
     def evaluate_sub_idle(self, v) -> None:
         """The evaluation with the sub-idle extension (for a group with any `sub_idle: true` instance; the
         others, and every instance at or above its lowest speed line, get the numbers of `evaluate`)."""
-        pa, Nc, theta, delta, at, sub, m = self.sub_idle_point(v, evaluate_sub_idle)
-        root_theta = np.sqrt(theta)
+        pa, Nc, theta, root_theta, delta, at, sub, m = self.sub_idle_point(v, evaluate_sub_idle)
         v.residual("flow", m - sub["Wc"] * delta / root_theta)
         PR = sub["PR"]
         v.residual("pressure", v.port("b").Pt - PR * pa.Pt)
@@ -352,25 +352,24 @@ class Turbine(_MappedMachine):
         if sub_idle:
             self.evaluate_sub_idle(v)
             return
-        pa, Np, correction, at, m = self.operating_point(v)
-        v.residual("pressure", pa.Pt - at["PR"] * v.port("b").Pt)
-        far = _far(pa)
-        h_is = isentropic_h(v, "a", pa.Tt, pa.Pt, 1.0 / at["PR"], far)
-        h_out = pa.h - at["eff"] * (pa.h - h_is)
-        power = m * (pa.h - h_out)
+        pa, Np, root_theta, delta, at, m = self.operating_point(v)
+        PR, Pt, h = at["PR"], pa.Pt, pa.h
+        v.residual("pressure", Pt - PR * v.port("b").Pt)
+        h_is = isentropic_h(v, "a", pa.Tt, Pt, 1.0 / PR, _far(pa))
+        h_out = h - at["eff"] * (h - h_is)
+        power = m * (h - h_out)
         torque = v["mech_eff"] * shaft_torque(v, power)
-        flow_through(v, m, h_out - pa.h)
+        flow_through(v, m, h_out - h)
         v.flow("shaft", torque=-torque)
         if v.ctx.want_outputs or v.group.promoted_outputs:
             v.output("Np", Np)
-            v.output("Wp", m * correction)
+            v.output("Wp", m * (root_theta / delta))
             self.common_outputs(v, at, power, torque)
 
     def evaluate_sub_idle(self, v) -> None:
         """The evaluation with the sub-idle extension (for a group with any `sub_idle: true` instance; the
         others, and every instance at or above its lowest speed line, get the numbers of `evaluate`)."""
-        pa, Np, theta, delta, at, sub, m = self.sub_idle_point(v, evaluate_turbine_sub_idle)
-        root_theta = np.sqrt(theta)
+        pa, Np, theta, root_theta, delta, at, sub, m = self.sub_idle_point(v, evaluate_turbine_sub_idle)
         v.residual("flow", m - sub["Wp"] * delta / root_theta)
         PR = at["PR"]
         v.residual("pressure", pa.Pt - PR * v.port("b").Pt)

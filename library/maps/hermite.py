@@ -115,8 +115,16 @@ class HermiteGrid:
         f_x = np.moveaxis(makima_slopes(self.x, np.moveaxis(tables, 1, 2)), 2, 1)
         f_xy = np.moveaxis(makima_slopes(self.x, np.moveaxis(f_y, 1, 2)), 2, 1)
         self.nodes = (tables, f_x, f_y, f_xy)
-        self._hx = np.diff(self.x)
-        self._hy = np.diff(self.y)
+        # for `_corner_values`, both axes side by side (row 0: x, row 1: y): the grid's bounds, the interior
+        # knots a cell search needs, and per cell (i, j) its low corner, its widths and the divisors of
+        # the unit-cell derivatives [[1, hx], [hy, hx hy]], rows of one table (one lookup per point)
+        self._lo = np.array([[self.x[0]], [self.y[0]]])
+        self._hi = np.array([[self.x[-1]], [self.y[-1]]])
+        self._x_inner = self.x[1:-1]
+        self._y_inner = self.y[1:-1]
+        x_lo, y_lo = np.meshgrid(self.x[:-1], self.y[:-1], indexing="ij")
+        hx, hy = np.meshgrid(np.diff(self.x), np.diff(self.y), indexing="ij")
+        self._cell = np.array([x_lo, y_lo, hx, hy, np.ones_like(hx), hx, hy, hx * hy])  # (8, nx - 1, ny - 1)
         self.coef = self._cell_coefficients(tables, f_x, f_y, f_xy)  # (k, nx-1, ny-1, 4, 4)
 
     def _cell_coefficients(self, f, f_x, f_y, f_xy) -> np.ndarray:
@@ -161,24 +169,22 @@ class HermiteGrid:
         return f + f_x * dx + f_y * dy + f_xy * dx * dy, dx, dy
 
     def _corner_values(self, x, y):
-        """(f, f_x, f_y, f_xy) at the clamped points (k, n) and the distances (dx, dy) beyond the grid."""
+        """(f, f_x, f_y, f_xy) at the clamped points (k, n) and the distances (dx, dy) beyond the grid.
+        The two axes go through each step together, as rows of one array: at a single point the cost is
+        the number of numpy calls, not their size."""
+        p = np.array((x, y))
         # np.minimum/np.maximum: np.clip's Python wrapper dominates single-point calls
-        xc = np.minimum(np.maximum(x, self.x[0]), self.x[-1])
-        yc = np.minimum(np.maximum(y, self.y[0]), self.y[-1])
-        i = np.minimum(np.searchsorted(self.x, xc, side="right") - 1, self.x.size - 2)
-        j = np.minimum(np.searchsorted(self.y, yc, side="right") - 1, self.y.size - 2)
-        hx = self._hx[i]
-        hy = self._hy[j]
-        t = ((xc - self.x[i]) / hx)[:, None]
-        u = ((yc - self.y[j]) / hy)[:, None]
-        tp, dtp = t ** _POW, _DPOW_C * t ** _DPOW  # (n, 4): [1, t, t^2, t^3] and its derivative
-        up, dup = u ** _POW, _DPOW_C * u ** _DPOW
+        c = np.minimum(np.maximum(p, self._lo), self._hi)
+        # cell index: interior knots at or below the point (a point on the upper edge is in the last cell)
+        i = self._x_inner.searchsorted(c[0], "right")
+        j = self._y_inner.searchsorted(c[1], "right")
+        cell = self._cell[:, i, j]
+        t = ((c - cell[:2]) / cell[2:4])[..., None]  # (2, n, 1): t along x, u along y
+        power, slope = t ** _POW, _DPOW_C * t ** _DPOW  # (2, n, 4): [1, t, t^2, t^3] and its derivative
         a = self.coef[:, i, j]  # (k, n, 4, 4)
-        # contract u first (shared by f and f_x), then t
-        a_u = np.matmul(a, up[None, :, :, None])[..., 0]  # (k, n, 4)
-        a_du = np.matmul(a, dup[None, :, :, None])[..., 0]
-        f = np.sum(a_u * tp, axis=-1)
-        f_x = np.sum(a_u * dtp, axis=-1) / hx
-        f_y = np.sum(a_du * tp, axis=-1) / hy
-        f_xy = np.sum(a_du * dtp, axis=-1) / (hx * hy)
-        return f, f_x, f_y, f_xy, x - xc, y - yc
+        # contract u first (shared by f and f_x), then t: a_u[:, 0] from the powers of u, [:, 1] its slopes
+        a_u = np.matmul(a[:, None], np.array((power[1], slope[1]))[..., None])[..., 0]  # (k, 2, n, 4)
+        # [[f, f_x hx], [f_y hy, f_xy hx hy]] / [[1, hx], [hy, hx hy]]: (k, 2, 2, n)
+        d = (a_u[:, :, None] * np.array((power[0], slope[0]))).sum(axis=-1) / cell[4:].reshape(2, 2, -1)
+        dx, dy = p - c
+        return d[:, 0, 0], d[:, 0, 1], d[:, 1, 0], d[:, 1, 1], dx, dy

@@ -106,5 +106,20 @@ class PerformanceMap:
         of one shape: `evaluate` without the derivatives (HermiteGrid.values)."""
         return self._grid.values(speed, line)
 
+    def point(self, speed: float, line: float) -> dict[str, float]:
+        """The tables' values at one map point (the numbers of `evaluate`), cached: a design-point solve
+        rescales the map at its design map point whenever it moves a design value."""
+        found = self._points.get((speed, line))
+        if found is None:
+            if len(self._points) > 64:  # the map point itself may be a design unknown
+                self._points.clear()
+            at = self.evaluate(speed, line)
+            found = self._points[(speed, line)] = {name: float(at[name]) for name in TABLES[self.kind]}
+        return found
+
+    @cached_property
+    def _points(self) -> dict[tuple[float, float], dict[str, float]]:
+        return {}
+
     def contains(self, speed: float, line: float) -> bool:
         return bool(self.speed[0] <= speed <= self.speed[-1] and self.line[0] <= line <= self.line[-1])

@@ -30,7 +30,7 @@ import numpy as np
 
 from hitecc.errors import InputError, Location
 
-from .performance import MapValues, PerformanceMap
+from .performance import TABLES, MapValues, PerformanceMap
 
 
 @dataclass(frozen=True)
@@ -64,10 +64,10 @@ def design_scalars(pmap: PerformanceMap, Nc: float, Wc: float, eff: float, PR: f
         raise fail(f"the design map point (speed {speed_map:g}, {pmap.line_axis} {line_map:g}) is outside map "
                    f"{pmap.name} (speed {pmap.speed[0]:g} to {pmap.speed[-1]:g}, {pmap.line_axis} "
                    f"{pmap.line[0]:g} to {pmap.line[-1]:g})")
-    at = pmap.evaluate(speed_map, line_map)
-    flow_m = float(at[pmap.flow_name])
-    eff_m = float(at["eff"])
-    pr_m = float(at["PR"]) if pmap.kind == "compressor" else line_map
+    at = pmap.point(speed_map, line_map)
+    flow_m = at[pmap.flow_name]
+    eff_m = at["eff"]
+    pr_m = at["PR"] if pmap.kind == "compressor" else line_map
     if PR is None:
         if pmap.kind == "compressor":
             raise fail("a compressor design needs its pressure ratio PR")
@@ -85,7 +85,12 @@ class ScaledMap:
 
     def __init__(self, pmap: PerformanceMap, scalars: MapScalars | None = None):
         self.map = pmap
-        self.scalars = scalars or MapScalars()
+        self.scalars = s = scalars or MapScalars()
+        self._factors = {pmap.flow_name: s.s_Wc, "PR": s.s_PR, "eff": s.s_eff}
+        # `_scaled`'s factor and offset as columns, rows in TABLES order: `values` scales all tables at once
+        names = TABLES[pmap.kind]
+        self._factor = np.array([[self._factors[n]] for n in names])
+        self._offset = np.array([[self._offset_of(n, self._factors[n])] for n in names])
 
     def evaluate(self, Nc, line) -> MapValues:
         """Scaled flow (Wc or Wp), PR and eff, and their derivatives with respect to the physical
@@ -95,7 +100,7 @@ class ScaledMap:
         raw = self.map.evaluate(np.asarray(Nc, dtype=float) / s.s_Nc, line)
         flow = self.map.flow_name
         values, d_speed, d_line = {}, {}, {}
-        for name, factor in ((flow, s.s_Wc), ("PR", s.s_PR), ("eff", s.s_eff)):
+        for name, factor in self._factors.items():
             if name in raw.values:
                 values[name] = self._scaled(name, factor, raw.values[name])
                 d_speed[name] = factor * raw.d_speed[name] / s.s_Nc
@@ -113,19 +118,22 @@ class ScaledMap:
         derivatives, for 1-d float arrays Nc and line of one shape (a kernel's map read)."""
         s = self.scalars
         tables, outside_speed, outside_line = self.map.values(Nc / s.s_Nc, line)
-        flow = self._scaled(self.map.flow_name, s.s_Wc, tables[0])
+        scaled = self._factor * tables + self._offset  # every table at once, as `_scaled` does each
         if self.map.kind == "turbine":  # tables (Wp, eff); PR is the scaled line coordinate
-            eff = self._scaled("eff", s.s_eff, tables[1])
+            flow, eff = scaled
             PR = self._turbine_PR(line)
         else:  # (Wc, PR, eff)
-            PR = self._scaled("PR", s.s_PR, tables[1])
-            eff = self._scaled("eff", s.s_eff, tables[2])
+            flow, PR, eff = scaled
         return flow, PR, eff, outside_speed * s.s_Nc, outside_line
 
     @staticmethod
-    def _scaled(name: str, factor: float, table: np.ndarray) -> np.ndarray:
+    def _offset_of(name: str, factor: float) -> float:
+        return 1.0 - factor if name == "PR" else 0.0
+
+    @classmethod
+    def _scaled(cls, name: str, factor: float, table: np.ndarray) -> np.ndarray:
         """A map table in engine terms: factor x table, and for PR its excess over 1 scaled (+ 1 - factor)."""
-        return factor * table + (1.0 - factor if name == "PR" else 0.0)
+        return factor * table + cls._offset_of(name, factor)
 
     def _turbine_PR(self, line: np.ndarray) -> np.ndarray:
         """A turbine's PR: its line coordinate (the map's expansion ratio) with the excess over 1 scaled."""
