@@ -28,9 +28,10 @@ perfect and two-gas use h = cp T (sensible only): a burner then adds far LHV exp
 Speed (`python -m hitecc.library.gas.thermo.bench`, 1e3 points, one core of a shared Xeon VM):
 nasa-frozen h(T, far) 0.14-0.2 us/point, T_from_h 0.5-0.9 us/point; perfect h 0.015 us/point;
 equilibrium h 40-70 us/point, T_from_h 200-330 us/point. On one point (what a network element pays:
-numpy's per-call overhead) nasa-frozen h costs ~16 us, T_from_h and T_from_s ~90-110 us,
-isentropic_T ~115 us, static_from_total ~210 us: one fused kernel call per property set (NasaFrozen)
-and Halley inversions of two steps (newton.solve_T_halley).
+numpy's per-call overhead; a shared AMD EPYC VM, far already seen) nasa-frozen h costs ~6 us, hcsg
+~9 us, T_from_h ~30 us, T_from_s ~40 us, isentropic_T ~45 us, static_from_total ~110 us: one fused
+kernel call per property set (NasaFrozen), Halley inversions of two steps (newton.solve_T_halley),
+and one-point paths on float64 scalars where a call would otherwise be a string of one-element ufuncs.
 Table and accuracy against Cantera: docs/gas-thermo.md.
 """
 
@@ -43,7 +44,7 @@ from hitecc.errors import InputError, did_you_mean
 
 from . import flow
 from .mixture import FrozenMixture, resolve_fuel
-from .newton import solve_T_halley
+from .newton import as_scalar, solve_T_halley
 from .species import R_UNIVERSAL, cp_poly, get_species, h_poly, reference_pressure, s_poly
 
 SECTIONS = ("cold", "hot")
@@ -58,6 +59,17 @@ def _f(x):
 def _out(x):
     """numpy scalar for 0-d results, the array otherwise."""
     return x[()] if isinstance(x, np.ndarray) and x.ndim == 0 else x
+
+
+def _rows(q):
+    """The k rows of kernel values q (..., k): float64 scalars when q is one point's (1-D), whose
+    arithmetic costs a fraction of a ufunc call on a one-element array."""
+    return tuple(q) if q.ndim == 1 else [q[..., i] for i in range(q.shape[-1])]
+
+
+def _shaped(x, shape):
+    """A one-point result (a float64 scalar) in the shape of the caller's arrays."""
+    return np.array(x).reshape(shape) if shape else x
 
 
 def check_section(name: str) -> str:
@@ -242,25 +254,37 @@ class _FarState:
     default guesses) are computed when first asked for.
     """
 
-    __slots__ = ("w", "R", "model", "_s_mix", "_s_ref", "at_1000")
+    __slots__ = ("w", "w_products", "R", "model", "_s_mix", "_s_ref", "at_1000", "_point")
 
     def __init__(self, w, R, model):
+        if isinstance(R, np.ndarray):
+            R.flags.writeable = False  # R() and h_cp_R() return it: shared between callers
         self.w, self.R, self.model = w, R, model
-        self._s_mix = self._s_ref = self.at_1000 = None
+        self.w_products = w.take(PRODUCT_BLOCKS, axis=-1)  # w_b of each of the 18 products
+        self._s_mix = self._s_ref = self.at_1000 = self._point = None
+
+    @property
+    def point(self):
+        """This state of one far as a scalar far's (w of shape (3,), R a float64 scalar): a one-point
+        Halley inversion runs on the kernel's rows as float64 scalars (_rows), with the same numbers."""
+        if self._point is None:
+            self._point = self if self.w.ndim == 1 else _FarState(self.w.reshape(3), as_scalar(self.R), self.model)
+        return self._point
 
     @property
     def s_mix(self):
         """-R sum x ln x = -R_u sum m_i ln(m_i / sum m), m = w . (moles per kg of the blocks)."""
         if self._s_mix is None:
             m = np.maximum(self.w @ self.model._block_moles, 0.0)  # O2 at stoichiometric: round-off below 0
-            self._s_mix = -R_UNIVERSAL * xlogy(m, m / m.sum(axis=-1)[..., None]).sum(axis=-1)
+            # np.add.reduce: what ndarray.sum calls, without its Python wrapper
+            self._s_mix = -R_UNIVERSAL * np.add.reduce(xlogy(m, m / np.add.reduce(m, axis=-1)[..., None]), axis=-1)
         return self._s_mix
 
     @property
     def s_ref(self):
         """The entropy's constant part at P_REF: s(T, P_REF) = s0(T) + s_ref."""
         if self._s_ref is None:
-            self._s_ref = self.s_mix - self.R * np.log(P_REF / self.model.p0)
+            self._s_ref = self.s_mix - self.R * self.model._ln_p_ref
         return self._s_ref
 
 
@@ -280,8 +304,23 @@ ROWS_CP_S = (1, 6)  # cp, dcp, d2cp, s, a1: T(s) by Halley, the isentropic guess
 ROWS_ALL = (0, 6)
 ROW_SLICES = (ROWS_H, ROWS_CP, ROWS_S, ROWS_H_CP, ROWS_H_D, ROWS_STATIC, ROWS_CP_S, ROWS_ALL)
 POWERS = np.arange(6.0)
+# the 18 (power, block) products P_p w_b in the kernel's order (power-major): the power and block of each
+PRODUCT_POWERS = np.repeat(POWERS, 3)
+PRODUCT_BLOCKS = np.tile(np.arange(3), 6)
 STATE_MEMO_ENTRIES = 64
 STATE_MEMO_SIZE = 256  # far arrays up to this size keep their state between calls (by their bytes)
+SMALL = 8  # arrays up to this size take the kernel path with fewer numpy calls (see _products)
+
+
+def _products(of_powers, size, state):
+    """The kernel's 18 (power, block) products P_k w_b, shape (..., 18), power-major, from P = of_powers(k)
+    for a vector k of powers (shape (..., len(k))). On a few points (size) k runs over the 18 products'
+    powers: one elementwise product, no broadcast outer product and reshape (numpy's per-call cost is
+    the cost there); on many, over the 6 powers, each computed once per point."""
+    if size <= SMALL:
+        return of_powers(PRODUCT_POWERS) * state.w_products
+    X = of_powers(POWERS)[..., :, None] * state.w[..., None, :]
+    return X.reshape(X.shape[:-2] + (18,))
 
 
 def kernel_table(a: np.ndarray) -> np.ndarray:
@@ -311,8 +350,10 @@ class NasaFrozen(GasModel):
     temperature ranges are one matmul, (P outer w) @ M, and one np.where per range break picks each
     point's range: a handful of numpy calls whatever is asked, which is what small arrays (a network's
     nodes and elements) cost. The inversions use Halley's method (newton.solve_T_halley) with the
-    exact second derivative: two kernel calls from the guesses below. Same numbers as species.h_poly,
-    cp_poly, s_poly on the mixed coefficients (mixture.coeffs) to round-off (1e-15 relative).
+    exact second derivative: two kernel calls from the guesses below; a single point iterates on
+    float64 scalars (_FarState.point, _rows), bit for bit the numbers of the array path. Same numbers
+    as species.h_poly, cp_poly, s_poly on the mixed coefficients (mixture.coeffs) to round-off (1e-15
+    relative).
     """
 
     name = "nasa-frozen"
@@ -322,6 +363,7 @@ class NasaFrozen(GasModel):
         self.fuel = self.mixture.fuel
         self.far_stoich = self.mixture.far_stoich
         self.p0 = reference_pressure()
+        self._ln_p_ref = np.log(P_REF / self.p0)  # ln(P_REF/p0) of the entropy at P_REF
         # Newton starting guesses: h and cp of air at 1000 K, then one guess per target
         self._guess_T = 1000.0
         breaks = mix.breaks[1:-1]
@@ -339,11 +381,14 @@ class NasaFrozen(GasModel):
     # --- the fused kernel
     def _state(self, far) -> _FarState:
         """The _FarState of far (cached per scalar far, and per small far array by its bytes)."""
-        if type(far) is float or np.ndim(far) == 0:
-            key = float(far)
+        if type(far) is float:
+            key = far
         else:
             far = np.asarray(far, dtype=float)
-            key = (far.tobytes(), far.shape) if far.size <= STATE_MEMO_SIZE else None
+            if far.ndim == 0:
+                key = float(far)
+            else:
+                key = (far.tobytes(), far.shape) if far.size <= STATE_MEMO_SIZE else None
         state = self._states.get(key) if key is not None else None
         if state is None:
             state = self._new_state(np.asarray(far, dtype=float))
@@ -365,15 +410,19 @@ class NasaFrozen(GasModel):
     def _eval(self, T: np.ndarray, state: _FarState, rows: tuple[int, int]) -> np.ndarray:
         """Kernel rows `rows` at T: shape broadcast(T, far) + (rows,), each row on the range of its T.
 
-        q = (P outer w) @ M with P = T^(0..5): every row on every range in one matmul; then one
-        np.where (two ranges) picks the range of each point, no gather.
+        q = (P outer w) @ M with P = T^(0..5) (_products): every row on every range in one matmul;
+        then one np.where (two ranges; a slice for a single T) picks the range of each point, no gather.
         """
-        k = rows[1] - rows[0]
-        X = np.power(T[..., None], POWERS)[..., :, None] * state.w[..., None, :]
-        q = X.reshape(X.shape[:-2] + (18,)) @ self._matrices[rows]
-        q = q.reshape(q.shape[:-1] + (k, q.shape[-1] // k))
+        q = _products(lambda k: np.power(T[..., None], k), T.size, state) @ self._matrices[rows]
+        return self._on_range(q, T, rows[1] - rows[0])
+
+    def _on_range(self, q, T, k):
+        """The k rows on the range of each T from q, whose columns are (row, range), range fastest."""
         if self._T_break is not None:
-            return np.where((T >= self._T_break)[..., None], q[..., 1], q[..., 0])
+            if T.size == 1:  # one T (the network's usual call): slice its range, no comparison or np.where
+                return q[..., 1::2] if T.item() >= self._T_break else q[..., 0::2]
+            return np.where((T >= self._T_break)[..., None], q[..., 1::2], q[..., 0::2])
+        q = q.reshape(q.shape[:-1] + (k, q.shape[-1] // k))
         index = np.broadcast_to(self.mixture.range_index(T), q.shape[:-2])
         return np.take_along_axis(q, np.broadcast_to(index[..., None, None], q.shape[:-1] + (1,)), axis=-1)[..., 0]
 
@@ -400,10 +449,14 @@ class NasaFrozen(GasModel):
         return _out(cp / (cp - state.R))
 
     def R(self, T, far=0.0, p=None):
-        R = self._state(far).R
-        if np.shape(T) == np.shape(R):
-            return _out(R)
-        return _out(np.broadcast_to(R, np.broadcast_shapes(np.shape(T), np.shape(R))))
+        return _out(self._R_like(self._state(far).R, np.shape(T)))
+
+    @staticmethod
+    def _R_like(R, shape):
+        """R broadcast to shape (R itself, read-only, when it has that shape already: broadcast_to is slow)."""
+        if shape == np.shape(R):
+            return R
+        return np.broadcast_to(R, np.broadcast_shapes(shape, np.shape(R)))
 
     def s(self, T, p, far=0.0):
         T = _f(T)
@@ -414,7 +467,7 @@ class NasaFrozen(GasModel):
     def h_cp_R(self, T, far=0.0, p=None):
         state = self._state(far)
         q = self._eval(_f(T), state, ROWS_H_CP)
-        return _out(q[..., 0]), _out(q[..., 1]), _out(np.broadcast_to(state.R, q.shape[:-1]))
+        return _out(q[..., 0]), _out(q[..., 1]), _out(self._R_like(state.R, q.shape[:-1]))
 
     def hcsg(self, T, far=0.0):
         T = _f(T)
@@ -433,11 +486,16 @@ class NasaFrozen(GasModel):
         """
         T, Tt = _f(T), _f(Tt)
         state = self._state(far)
-        D = np.power(T[..., None], POWERS) * np.expm1(np.log1p((Tt - T) / T)[..., None] * POWERS)
-        X = D[..., :, None] * state.w[..., None, :]
-        q = X.reshape(X.shape[:-2] + (18,)) @ self._matrices[ROWS_H]
         if self._T_break is None:
             return self.h(Tt, far) - self.h(T, far)
+        ln_ratio = np.log1p((Tt - T) / T)[..., None]
+        D = _products(lambda k: np.power(T[..., None], k) * np.expm1(ln_ratio * k), ln_ratio.size, state)
+        q = D @ self._matrices[ROWS_H]
+        if T.size == 1 and Tt.size == 1:  # one pair (the network's usual call): no ufunc for the range test
+            hot = T.item() >= self._T_break
+            if hot == (Tt.item() >= self._T_break):
+                return _out(q[..., int(hot)])
+            return _out(self.h(Tt, far) - self.h(T, far))
         hot = T >= self._T_break
         dh = np.where(hot, q[..., 1], q[..., 0])
         crossed = hot != (Tt >= self._T_break)
@@ -455,20 +513,28 @@ class NasaFrozen(GasModel):
         return self._guess_T * np.exp((s0 - s_poly(a, self._guess_T)) / cp_poly(a, self._guess_T))
 
     def _solve_h(self, h, state, T0):
-        def residual(T):
-            q = self._eval(T, state, ROWS_H_D)
-            return q[..., 0] - h, q[..., 1], q[..., 2]
+        shape = np.shape(T0)
+        if T0.size == 1:  # one point: scalars through the iteration (_FarState.point)
+            h, state, T0 = as_scalar(h), state.point, T0.reshape(())
 
-        return solve_T_halley(residual, T0, what="T(h)", T_break=self._T_break)
+        def residual(T):
+            h_T, cp, dcp = _rows(self._eval(T, state, ROWS_H_D))
+            return h_T - h, cp, dcp
+
+        return _shaped(solve_T_halley(residual, T0, what="T(h)", T_break=self._T_break), shape)
 
     def _solve_s0(self, s0, state, T0):
         """T with s0(T) = s0 (the standard-state entropy of the mixture polynomial), Halley in ln T:
         d s0/d ln T = cp, d2 s0/d (ln T)^2 = T dcp/dT."""
-        def residual(T):
-            q = self._eval(T, state, ROWS_CP_S)
-            return self._s0(T, q, 3) - s0, q[..., 0], T * q[..., 1]
+        shape = np.shape(T0)
+        if T0.size == 1:  # one point: scalars through the iteration (_FarState.point)
+            s0, state, T0 = as_scalar(s0), state.point, T0.reshape(())
 
-        return solve_T_halley(residual, T0, log_space=True, what="T(s, p)", T_break=self._T_break)
+        def residual(T):
+            cp, dcp, _, s_poly, a1 = _rows(self._eval(T, state, ROWS_CP_S))
+            return s_poly + a1 * np.log(T) - s0, cp, T * dcp
+
+        return _shaped(solve_T_halley(residual, T0, log_space=True, what="T(s, p)", T_break=self._T_break), shape)
 
     def T_from_h(self, h, far=0.0, p=None, T_guess=None):
         state = self._state(far)
@@ -526,17 +592,20 @@ class NasaFrozen(GasModel):
         half_m2 = 0.5 * mach * mach
         k = half_m2 * R
         T0 = Tt / (1.0 + R / (cp_t - R) * half_m2)
+        shape = T0.shape
+        if T0.size == 1:  # one point: scalars through the iteration (_FarState.point)
+            state, k, ht, T0 = state.point, as_scalar(k), as_scalar(ht), T0.reshape(())
+            R = state.R
 
         def residual(T):
-            q = self._eval(T, state, ROWS_STATIC)
-            cp, dcp = q[..., 1], q[..., 2]
+            h, cp, dcp, d2cp = _rows(self._eval(T, state, ROWS_STATIC))
             D = cp - R
             g = cp / D
             dg = -R * dcp / (D * D)
-            d2g = -R * (q[..., 3] * D - 2.0 * dcp * dcp) / (D * D * D)
-            return q[..., 0] + k * g * T - ht, cp + k * (g + T * dg), dcp + k * (2.0 * dg + T * d2g)
+            d2g = -R * (d2cp * D - 2.0 * dcp * dcp) / (D * D * D)
+            return h + k * g * T - ht, cp + k * (g + T * dg), dcp + k * (2.0 * dg + T * d2g)
 
-        return solve_T_halley(residual, T0, what="static T from total", T_break=self._T_break)
+        return _shaped(solve_T_halley(residual, T0, what="static T from total", T_break=self._T_break), shape)
 
     def static_from_total(self, Tt, pt, mach, far=0.0):
         """(T, p) static from totals: T by static_T, p = pt exp((s0(T) - s0(Tt))/R)."""
