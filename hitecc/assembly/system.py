@@ -419,6 +419,32 @@ class System:
                 self.layout.mode_state[m] = spec.values.index(switch.to)
         return y
 
+    def input_events(self) -> np.ndarray:
+        """The component events that a trim may settle before it solves: those of instances whose type
+        declares `events_read_inputs` and whose every input is a schedule or a constant (no variable)."""
+        found = self.__dict__.get("_input_events")
+        if found is None:
+            ids = []
+            for g in self._input_event_groups():
+                reads_variable = np.zeros(g.n, dtype=bool)
+                for slot in g.inputs.values():
+                    reads_variable[slot.var_inst] = True
+                ids += [k[~reads_variable] for k in g.event_ids.values()]
+            found = self._input_events = np.sort(np.concatenate(ids)) if ids else np.zeros(0, dtype=int)
+        return found
+
+    def _input_event_groups(self) -> list:
+        return [g for g in self.other_groups if g.cls.events_read_inputs and g.event_ids]
+
+    def input_event_values(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The event functions of the `events_read_inputs` groups at (t, y) (-1 for every other event):
+        those groups alone run, with no node properties (their events read no port)."""
+        ctx = EvalContext(self.layout, t, y, np.zeros_like(y), True, False)
+        ctx.events_only = True
+        for g in self._input_event_groups():
+            g.component.evaluate(View(ctx, g))
+        return ctx.events
+
     def event_description(self, k: int) -> str:
         gid, name, inst = self.layout.event_owner[k]
         if gid < 0:

@@ -42,6 +42,10 @@ class Component:
     # kernel may then skip whatever its events do not need (its residuals, flows and outputs are
     # discarded there).
     event_ports: ClassVar[tuple[str, ...] | None] = None
+    # True if the event functions read the inputs alone (no unknown, no port), as a linear table's
+    # interval events: where every input of an instance is a schedule or a constant, their values at
+    # the start of a trim are those at its solution, so a trim settles those events before it solves.
+    events_read_inputs: ClassVar[bool] = False
     # The input a `control:` annotation on this element writes to.
     actuated: ClassVar[str | None] = None
 

@@ -200,7 +200,7 @@ def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
     options = options or NewtonOptions()
     stats = stats if stats is not None else NewtonStats()
     use_yd = system.differential & system.freeze
-    y = y0.copy()
+    y = settle_input_events(system, t, y0.copy())
     lu_cache = {} if lu_cache is None else lu_cache
     for _ in range(max_mode_passes):
         y, yd = _trim_once(system, t, y, use_yd, options, stats, lu_cache)
@@ -210,3 +210,16 @@ def trim(system, t: float, y0: np.ndarray, options: NewtonOptions | None = None,
             return y, trim_rates(system, t, y, yd, options)
         y = system.apply_events(t, y, yd, fired)
     raise SolverError("trim: event-switched modes did not settle (a limiter keeps toggling)", t=t)
+
+
+def settle_input_events(system, t: float, y: np.ndarray) -> np.ndarray:
+    """Fire the events that read only schedules and constants (System.input_events) where they are due
+    at the start: a linear table on the power lever moves to the lever's interval before the solve
+    instead of after a first pass in the old one (the turbojet's sweep from PLA 100 to 95: three tables,
+    16 -> 9 evaluations)."""
+    ids = system.input_events()
+    if not len(ids):
+        return y
+    g = system.input_event_values(t, y)
+    fired = [int(k) for k in ids if g[k] > 0.0]
+    return system.apply_events(t, y, np.zeros_like(y), fired) if fired else y

@@ -290,6 +290,7 @@ class Table1D(Block):
     equations = {"table": Equation("1", 1.0)}
     modes = tuple(f"interval {m}" for m in range(MAX_BREAKPOINTS + 1))
     events = {"up": Event(), "down": Event()}
+    events_read_inputs = True  # u and the interval alone
 
     @classmethod
     def validate(cls, group) -> None:

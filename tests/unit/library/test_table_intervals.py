@@ -120,3 +120,29 @@ def test_tight_tolerance_passes_the_kinks(tmp_path):
     result = sim.run(rrd=None)
     assert result.status == "ok"
     assert result.solver["steps"] < 2000
+
+
+def test_a_trim_settles_the_interval_of_a_table_on_a_schedule_before_it_solves(tmp_path, monkeypatch):
+    """u_in = 9 at t = 11.5 (interval 3 of x = [0, 2, 5, 10]); the trim starts in the initial interval
+    (u = -1 at t = 0: interval 0), moves the table there first and solves once, in that interval:
+    power = table(9) = -80 W."""
+    from hitecc.solve import steady
+
+    sim = network(tmp_path, "inputs.u_in", trim=", trim: {T: freeze}")
+    system = sim.system
+    passes = []
+    real = steady._trim_once
+    monkeypatch.setattr(steady, "_trim_once", lambda *a, **k: passes.append(1) or real(*a, **k))
+    y, _ = steady.trim(system, 11.5, system.initial_y.copy(), sim.newton_options())
+    assert len(passes) == 1  # no second pass after a mode change
+    power = sim.layout.variables["controls.power.y"].index
+    assert y[power] == pytest.approx(table(9.0), rel=1e-12)
+    group = next(g for g in system.layout.groups if g.cls.__name__ == "Table1D")
+    assert group.mode[0] == 3
+    assert len(system.input_events()) == 2  # its up and down events
+
+
+def test_a_table_on_a_variable_is_not_settled_in_advance(tmp_path):
+    """Its input is known only at the solution."""
+    sim = network(tmp_path, "{from: nodes.mass.T}")
+    assert len(sim.system.input_events()) == 0
