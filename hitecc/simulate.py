@@ -169,11 +169,12 @@ class Simulation:
         s = self.network.solver
         if self.system.cheap_jacobians():
             # a Jacobian costs about one evaluation (all its columns in one replica evaluation): a slow
-            # quasi-Newton step is not worth a second one before the factorisation is replaced, and a
-            # chord step that only divides ||F|| by 20 is not worth repeating (the turbojet's design point
-            # converged linearly at ||F|| ratios of about 0.12 per chord step: 28 -> 24 evaluations)
-            return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter, reuse_ratio=0.05,
-                                 inherited_reuse_ratio=0.1, slow_steps_to_refresh=1)
+            # quasi-Newton step is not worth a second one before the factorisation is replaced. (The
+            # chord rule for a solve's own factorisation stays: refreshing it at ||F|| ratios above 0.05
+            # saved the turbojet's design trim 4 of 28 evaluations but stalled a convergent nozzle's trim
+            # from zero flow, tests/unit/library/engine/test_reports.py.)
+            return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter, inherited_reuse_ratio=0.1,
+                                 slow_steps_to_refresh=1)
         return NewtonOptions(tol=s.newton_tol, max_iter=s.newton_max_iter)
 
     def trim(self, t: float = 0.0, lu_cache: dict | None = None):
