@@ -82,15 +82,25 @@ class ColouredFD:
         told the colour c whose columns x perturbs (a partial evaluation may use it)."""
         data = np.zeros(len(self.rows))
         delta_all = self.steps(x0, scale)
-        for c, entries in enumerate(self.entries):
+        for c in range(self.n_colours):
             x, delta = self.point(x0, delta_all, c)
             try:
                 fp = f(x, c) if by_colour else f(x)
             except DomainError:
                 delta = -delta
                 fp = f(x0 + delta, c) if by_colour else f(x0 + delta)
-            r = self.rows[entries]
-            data[entries] = (fp[r] - f0[r]) / delta[self.cols[entries]]
+            self.difference(data, c, fp, f0, delta)
+        return self.matrix(data)
+
+    def difference(self, data: np.ndarray, c: int, fp: np.ndarray, f0: np.ndarray, delta: np.ndarray) -> None:
+        """Colour c's entries of `data`: (fp - f0) / delta in its rows and columns, fp the residual at the
+        colour's point and delta its perturbation (or the steps of all columns)."""
+        entries = self.entries[c]
+        r = self.rows[entries]
+        data[entries] = (fp[r] - f0[r]) / delta[self.cols[entries]]
+
+    def matrix(self, data: np.ndarray) -> sp.csc_matrix:
+        """The Jacobian on this colouring's template with the entries `data`."""
         jac = self.template.copy()
         jac.data = data
         return jac

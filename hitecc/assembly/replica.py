@@ -190,16 +190,16 @@ class BatchedFD:
         self.replica = Replica(system, self.copies)
         self.scale = system.scale
 
-    def _differences(self, fd: ColouredFD, F: np.ndarray, first: int, steps: np.ndarray) -> sp.csc_matrix:
+    @staticmethod
+    def _differences(fd: ColouredFD, F: np.ndarray, first: int, steps: np.ndarray) -> sp.csc_matrix:
+        """fd's Jacobian from the replica's residuals F: colour c's point is copy first + c, the base copy 0."""
         data = np.zeros(len(fd.rows))
-        for c, entries in enumerate(fd.entries):
-            rows = fd.rows[entries]
-            data[entries] = (F[first + c, rows] - F[0, rows]) / steps[fd.cols[entries]]
-        jac = fd.template.copy()
-        jac.data = data
-        return jac
+        for c in range(fd.n_colours):
+            fd.difference(data, c, F[first + c], F[0], steps)
+        return fd.matrix(data)
 
     def _points(self, fd: ColouredFD, x0: np.ndarray, X: np.ndarray, first: int) -> np.ndarray:
+        """Write fd's colour points at x0 into the copies first, first + 1, ... of X; returns the steps."""
         steps = fd.steps(x0, self.scale)
         for c in range(fd.n_colours):
             X[first + c] = fd.point(x0, steps, c)[0]

@@ -122,11 +122,7 @@ class System:
                  want_outputs: bool = True, log_flows: bool = False) -> EvalContext:
         """One full evaluation; `log_flows` keeps each group's port flows (a base for partial ones)."""
         self.residual_evaluations += 1
-        if self.layout.design_unknowns:
-            design.apply(self.layout, y)
-        ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
-        if self.layout.design_unknowns:
-            ctx.schedule_values = design.hold_conditions(self.layout, ctx.schedule_values)
+        ctx = self._context(t, y, yd, want_events, want_outputs)
         if log_flows:
             ctx.flow_log = {}
         for g in self.node_groups:
@@ -136,6 +132,18 @@ class System:
         for g in self.node_groups:
             g.component.evaluate(View(ctx, g))
         self.finish(ctx, y)
+        return ctx
+
+    def _context(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool, want_outputs: bool,
+                 events_only: bool = False) -> EvalContext:
+        """An evaluation's context, the design point's varied parameters written into their groups first
+        and, during the design trim, its input conditions held (design.hold_conditions)."""
+        if self.layout.design_unknowns:
+            design.apply(self.layout, y)
+        ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
+        if self.layout.design_unknowns:
+            ctx.schedule_values = design.hold_conditions(self.layout, ctx.schedule_values)
+        ctx.events_only = events_only
         return ctx
 
     def finish(self, ctx: EvalContext, y: np.ndarray) -> None:
@@ -218,10 +226,7 @@ class System:
             # a design solve in progress holds input values (design.hold_conditions): the full path
             return self.evaluate(t, y, yd, want_events=True, want_outputs=False).events
         self.residual_evaluations += 1
-        if layout.design_unknowns:  # frozen design point: its parameters written first, as in `evaluate`
-            design.apply(layout, y)
-        ctx = EvalContext(layout, t, y, yd, True, False)
-        ctx.events_only = True
+        ctx = self._context(t, y, yd, True, False, events_only=True)
         for g in self._event_property_groups:
             g.component.properties(View(ctx, g))
         for g in self._event_groups:
@@ -370,9 +375,7 @@ class System:
         fd = self.fd_diff
         diff_entries = self._diff_entries  # mixed's entries in differential columns
         jy_diff = self._try_batched(lambda b: b.differential_columns(t, y, yd))
-        if jy_diff is not None:
-            pass
-        elif self.partial_jacobians or self.analytic is not None:
+        if jy_diff is None and (self.partial_jacobians or self.analytic is not None):
             pe = self._partial()
             base = self.evaluate(t, y, yd, want_outputs=False, log_flows=True)
             plan_d = self._column_plans("y-differential", fd, np.ones(self.n, bool))
@@ -381,7 +384,7 @@ class System:
                                  by_colour=True)
             if self.analytic is not None:
                 jy_diff = self._with_analytic(jy_diff, self.analytic.values(base)[0][diff_entries])
-        else:
+        elif jy_diff is None:
             jy_diff = fd.compute(lambda x: self.residual(t, x, yd), y, self.residual(t, y, yd), self.scale)
         jy = self.fd_full.template.copy()
         jy.data = mixed.data.copy()
@@ -438,9 +441,9 @@ class System:
 
     def input_event_values(self, t: float, y: np.ndarray) -> np.ndarray:
         """The event functions of the `events_read_inputs` groups at (t, y) (-1 for every other event):
-        those groups alone run, with no node properties (their events read no port)."""
-        ctx = EvalContext(self.layout, t, y, np.zeros_like(y), True, False)
-        ctx.events_only = True
+        those groups alone run, with no node properties (their events read no port); during the design
+        trim at the design's input conditions."""
+        ctx = self._context(t, y, np.zeros_like(y), True, False, events_only=True)
         for g in self._input_event_groups():
             g.component.evaluate(View(ctx, g))
         return ctx.events

@@ -216,7 +216,7 @@ def settle_input_events(system, t: float, y: np.ndarray) -> np.ndarray:
     """Fire the events that read only schedules and constants (System.input_events) where they are due
     at the start: a linear table on the power lever moves to the lever's interval before the solve
     instead of after a first pass in the old one (the turbojet's sweep from PLA 100 to 95: three tables,
-    16 -> 9 evaluations)."""
+    16 -> 10 evaluations)."""
     ids = system.input_events()
     if not len(ids):
         return y

@@ -57,9 +57,7 @@ def _loaded_map(path: Path, element: str):
 def _scaled_map(group, i: int, spec, kind: str, path: Path) -> ScaledMap:
     """Instance i's map scaled to its design values (closed-form scalars); located errors."""
     p = group.params
-    pmap = group.cache.setdefault("map_files", {}).get(str(path))
-    if pmap is None:
-        pmap = group.cache["map_files"][str(path)] = _loaded_map(path, spec.path)
+    pmap = _loaded_map(path, spec.path)
     if pmap.kind != kind:
         raise group.error(i, f"map {pmap.name} is a {pmap.kind} map; this element needs a {kind} map",
                           param="map")

@@ -31,8 +31,13 @@ def pressure_loss(v, m: np.ndarray, m_eps, dPqP, a: str = "a", b: str = "b") -> 
 
 def carry(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> tuple[np.ndarray, np.ndarray]:
     """(H_dot, m_fuel) carried from port a to port b by the flow m."""
-    pa, pb = v.port(a), v.port(b)
-    return upwind(m, pa.h, pb.h, m_eps), upwind(m, pa.x, pb.x, m_eps)
+    return upwind(m, v.port(a).h, v.port(b).h, m_eps), carried_fuel(v, m, m_eps, a, b)
+
+
+def carried_fuel(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> np.ndarray:
+    """m_fuel carried from port a to port b by the flow m (an element that changes the enthalpy on the
+    way carries only this part of `carry`)."""
+    return upwind(m, v.port(a).x, v.port(b).x, m_eps)
 
 
 def pass_through(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> None:

@@ -26,13 +26,12 @@ from hitecc.library.engine.mapped import (
     sub_idle_extensions,
     sub_idle_extensions_of,
 )
-from hitecc.library.engine.transport import FLOW_EPS, work_transfer
+from hitecc.library.engine.transport import FLOW_EPS, carried_fuel, work_transfer
 from hitecc.library.gas.thermo.memo import Memo
 from hitecc.library.maps.subidle_turbine import TurbineSubIdleExtension
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
-from hitecc.model.smooth import upwind
 
 SPEED_EPS = 1e-3  # fraction of the design speed below which torque fades to zero
 
@@ -112,7 +111,7 @@ def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
     """Port flows of a turbomachine: m_dot through, enthalpy gaining dh per kg, composition carried."""
     m_eps = FLOW_EPS * v["design_flow"]
     H_a, H_b = work_transfer(v, m, dh, m_eps)
-    m_fuel = upwind(m, v.port("a").x, v.port("b").x, m_eps)  # the composition half of `carry`
+    m_fuel = carried_fuel(v, m, m_eps)
     v.flow("a", m_dot=m, H_dot=H_a, m_fuel=m_fuel)
     v.flow("b", m_dot=-m, H_dot=-H_b, m_fuel=-m_fuel)
 
