@@ -84,7 +84,9 @@ class Sampler:
                                      n.startswith("controls."))], dtype=int)
         self.index = {n: k for k, n in enumerate(names)}
 
-    def sample(self, ctx, monitor_flags: np.ndarray) -> np.ndarray:
+    def sample(self, ctx, monitor_flags: np.ndarray, group_modes: dict | None = None) -> np.ndarray:
+        """The recorded vector of the evaluation `ctx`; `group_modes` (gid -> instance modes) stand in
+        for the switched groups' modes now (a batched output's modes when it was emitted)."""
         out = np.empty(len(self.names))
         out[: len(self.unknown_idx)] = ctx.y[self.unknown_idx]
         for gid, oname, inst, pos in self.output_slices:
@@ -95,7 +97,7 @@ class Sampler:
         n_m = len(ctx.mode_values)
         out[self.mode_pos:self.mode_pos + n_m] = ctx.mode_values
         for group, pos in self.group_modes:
-            out[pos] = group.mode
+            out[pos] = group.mode if group_modes is None else group_modes[group.gid]
         out[self.monitor_pos:] = monitor_flags
         return out
 
@@ -149,6 +151,9 @@ class Simulation:
         self.monitor_values = [self.layout.variables[m.variable] for m in network.monitors]
         self.load_s = load_s + (time.perf_counter() - start)
         self.newton_stats = NewtonStats()
+        # output times evaluated several at a time in a replica (hitecc.record.batched)
+        self.batched_outputs = True
+        self.batched_outputs_unavailable: str | None = None
         # discrete state at load time, restored at the start of every run
         self._initial_modes = (self.layout.mode_state.copy(), [g.mode.copy() for g in self.layout.groups])
 
@@ -224,6 +229,21 @@ class Simulation:
             flags[k] = 1.0 if monitor.violation(float(value)) > 0 else 0.0
         return flags
 
+    def _batched_outputs(self, sampler: Sampler, n_outputs: int):
+        """The BatchedOutputs that evaluates this run's output times, or None (`batched_outputs` off,
+        or unavailable: `batched_outputs_unavailable` says why)."""
+        from hitecc.record.batched import BatchedOutputs, unavailable
+
+        self.batched_outputs_unavailable = "turned off" if not self.batched_outputs else unavailable(
+            self.system, n_outputs)
+        if self.batched_outputs_unavailable is not None:
+            return None
+        try:
+            return BatchedOutputs(self.system, sampler.output_slices)
+        except (ValueError, InputError) as exc:
+            self.batched_outputs_unavailable = str(exc)
+            return None
+
     def run(self, *, steady: bool = False, t_end: float | None = None, rrd: str | Path | None = None,
             progress: bool = False, output_interval: float | None = None) -> Result:
         """Trim, then (unless `steady`) integrate to t_end; record if `rrd` is given."""
@@ -246,10 +266,9 @@ class Simulation:
         last_iterate: dict[str, float] = {}
         start = time.perf_counter()
 
-        def record(t, y, yd):
+        def store(t, ctx, group_modes=None):
             nonlocal record_s
-            ctx = self.system.evaluate(t, y, yd)
-            sample = sampler.sample(ctx, np.zeros(len(self.monitors)))
+            sample = sampler.sample(ctx, np.zeros(len(self.monitors)), group_modes)
             sample[sampler.monitor_pos:] = self._monitor_flags(ctx, t, sample, sampler)
             times.append(t)
             rows.append(sample)
@@ -257,9 +276,19 @@ class Simulation:
                 r0 = time.perf_counter()
                 recorder.append(t, sample if sampler.select is None else sample[sampler.select])
                 record_s += time.perf_counter() - r0
+
+        def record(t, y, yd):
+            ctx = self.system.evaluate(t, y, yd)
+            store(t, ctx)
             # validity of the accepted state, checked at the output times (no extra evaluation; the
             # offending state is recorded before the run stops)
             self.system.check_states(t, y, yd, ctx)
+
+        def store_batch(outputs):
+            for out in outputs:
+                store(out.t, out.ctx, out.group_modes)
+                if out.violation is not None:
+                    raise self.system.state_error(out.t, *out.violation)
 
         try:
             if rrd is not None:
@@ -284,10 +313,14 @@ class Simulation:
                 breakpoints = {b for s in self.layout.schedules for b in s.breakpoints() if t0 < b < t_end}
                 breakpoints = sorted(breakpoints | set(self.system.sample_breakpoints(t0, t_end)))
                 self.system.start_hold(y)
+                batch = self._batched_outputs(sampler, len(output_times))
 
                 def on_output(t, yy, yyd):
                     if t > t0:
-                        record(t, yy, yyd)
+                        if batch is None:
+                            record(t, yy, yyd)
+                        else:
+                            store_batch(batch.add(t, yy, yyd))
                     bar.update(t)
 
                 def on_step(t, yy, yyd):
@@ -308,9 +341,13 @@ class Simulation:
                                        breakpoints=breakpoints, on_output=on_output, on_step=on_step,
                                        on_event=on_event)
                 finally:
-                    self.system.hold = False
-                    bar.close()
-                    timing.transient_s = time.perf_counter() - t_tr
+                    try:
+                        if batch is not None:  # what the run computed is recorded, also when it failed
+                            store_batch(batch.flush())
+                    finally:
+                        self.system.hold = False
+                        bar.close()
+                        timing.transient_s = time.perf_counter() - t_tr
         except InputError as exc:  # a state outside a model's validity range (the input is at fault)
             status, error = "invalid-state", exc.format()
             if recorder is not None:

@@ -45,16 +45,25 @@ def _renamed_path(path: str, names: set[str], c: int) -> str:
     return path
 
 
-def replicate(network: Network, copies: int) -> Network:
-    """`copies` independent copies of `network` in one (no stations, monitors or recording)."""
+def _renamed_input(ref: InputRef, names: set[str], c: int, own_schedules: bool) -> InputRef:
+    if ref.kind == "variable":
+        return InputRef(ref.kind, ref.value, _renamed_path(ref.name, names, c), ref.location)
+    if ref.kind == "schedule" and own_schedules:
+        return InputRef(ref.kind, ref.value, f"{ref.name}{SUFFIX}{c}", ref.location)
+    return ref
+
+
+def replicate(network: Network, copies: int, own_schedules: bool = False) -> Network:
+    """`copies` independent copies of `network` in one (no stations, monitors or recording). With
+    `own_schedules` every copy reads its own copy of the `inputs:` schedules (`name~c`, copy-major in
+    the replica's schedule order), so the copies may be evaluated at different times."""
     names = {s.name for s in network.components()}
 
     def copy_spec(spec: ComponentSpec, c: int) -> ComponentSpec:
         new = copy.copy(spec)
         new.name = f"{spec.name}{SUFFIX}{c}"
         new.ports = {port: f"{node}{SUFFIX}{c}" for port, node in spec.ports.items()}
-        new.inputs = {key: (InputRef(ref.kind, ref.value, _renamed_path(ref.name, names, c), ref.location)
-                            if ref.kind == "variable" else ref) for key, ref in spec.inputs.items()}
+        new.inputs = {key: _renamed_input(ref, names, c, own_schedules) for key, ref in spec.inputs.items()}
         return new
 
     out = copy.copy(network)
@@ -74,7 +83,12 @@ def replicate(network: Network, copies: int) -> Network:
                        for c in range(copies) for v in network.design.vary]
         design.targets = [dataclasses.replace(t, variable=_renamed_path(t.variable, names, c))
                           for c in range(copies) for t in network.design.targets]
+        if own_schedules:
+            design.conditions = {f"{name}{SUFFIX}{c}": value for c in range(copies)
+                                 for name, value in network.design.conditions.items()}
         out.design = design
+    if own_schedules:
+        out.schedules = {f"{name}{SUFFIX}{c}": spec for c in range(copies) for name, spec in network.schedules.items()}
     return out
 
 
@@ -104,14 +118,14 @@ def _positions(replica_names: list[str], base_names: list[str], copies: int) -> 
 class Replica:
     """The network's System replicated `copies` times, and the maps between the two."""
 
-    def __init__(self, system, copies: int):
+    def __init__(self, system, copies: int, own_schedules: bool = False):
         from hitecc.assembly.layout import Layout
         from hitecc.assembly.system import System
 
         base = system.layout
         self.base = system
         self.copies = copies
-        self.layout = Layout(replicate(base.network, copies))
+        self.layout = Layout(replicate(base.network, copies, own_schedules))
         self.system = System(self.layout, analytic=False, jacobians=False)
         n, m = system.n, base.n_equations
         copy_u, base_u = _positions(self.layout.unknown_names, base.unknown_names, copies)
@@ -135,25 +149,38 @@ class Replica:
         designs = {d.path: d for d in base.design_unknowns}
         self._designs = [(d, designs[_base_and_copy(d.path)[0]]) for d in self.layout.design_unknowns]
 
-    def sync(self) -> None:
-        """Copy the discrete state of the network's system into the replica's."""
-        base, rep = self.base, self.system
-        self.layout.mode_state[:] = base.layout.mode_state
-        for g, base_group, instances in self._modes:
-            g.mode[:] = base_group.mode[instances]
-        rep.hold = base.hold
-        if base.hold:
-            rep.held[:] = base.held.reshape(-1)[self._unknown_flat % self._n]
-        self.layout.design_active = base.layout.design_active
-        self.layout.design_conditions_held = base.layout.design_conditions_held
-        for d, base_d in self._designs:
-            d.held = base_d.held
+    def snapshot(self) -> tuple:
+        """The discrete state of the network's system now (copies), for a later `sync`."""
+        base = self.base
+        return (base.layout.mode_state.copy(), [base_group.mode.copy() for _, base_group, _ in self._modes],
+                base.hold, base.held.copy() if base.hold else None, base.layout.design_active,
+                base.layout.design_conditions_held, [base_d.held for _, base_d in self._designs])
+
+    def sync(self, snapshot: tuple | None = None) -> None:
+        """Copy the discrete state of the network's system (now, or when `snapshot` was taken) into the
+        replica's."""
+        mode_state, group_modes, hold, held, design_active, conditions_held, design_held = (
+            snapshot if snapshot is not None else self.snapshot())
+        self.layout.mode_state[:] = mode_state
+        for (g, _, instances), modes in zip(self._modes, group_modes, strict=True):
+            g.mode[:] = modes[instances]
+        rep = self.system
+        rep.hold = hold
+        if hold:
+            rep.held[:] = held.reshape(-1)[self._unknown_flat % self._n]
+        self.layout.design_active = design_active
+        self.layout.design_conditions_held = conditions_held
+        for (d, _), value in zip(self._designs, design_held, strict=True):
+            d.held = value
+
+    def stack(self, Y: np.ndarray) -> np.ndarray:
+        """The replica's vector of unknowns from the copies' rows Y (copies x n)."""
+        return Y.reshape(-1)[self._unknown_flat]
 
     def residuals(self, t: float, Y: np.ndarray, YD: np.ndarray) -> np.ndarray:
         """F at each row of Y, YD (copies x n): (copies x n_equations)."""
         self.sync()
-        ctx = self.system.evaluate(t, Y.reshape(-1)[self._unknown_flat], YD.reshape(-1)[self._unknown_flat],
-                                   want_outputs=False)
+        ctx = self.system.evaluate(t, self.stack(Y), self.stack(YD), want_outputs=False)
         F = np.empty(self.copies * self._m)
         F[self._row_flat] = ctx.r
         return F.reshape(self.copies, self._m)

@@ -119,10 +119,12 @@ class System:
 
     # -- evaluation ---------------------------------------------------------
     def evaluate(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False,
-                 want_outputs: bool = True, log_flows: bool = False) -> EvalContext:
-        """One full evaluation; `log_flows` keeps each group's port flows (a base for partial ones)."""
+                 want_outputs: bool = True, log_flows: bool = False,
+                 schedule_values: np.ndarray | None = None) -> EvalContext:
+        """One full evaluation; `log_flows` keeps each group's port flows (a base for partial ones);
+        `schedule_values` stand in for the schedules at t (EvalContext)."""
         self.residual_evaluations += 1
-        ctx = self._context(t, y, yd, want_events, want_outputs)
+        ctx = self._context(t, y, yd, want_events, want_outputs, schedule_values=schedule_values)
         if log_flows:
             ctx.flow_log = {}
         for g in self.node_groups:
@@ -135,12 +137,12 @@ class System:
         return ctx
 
     def _context(self, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool, want_outputs: bool,
-                 events_only: bool = False) -> EvalContext:
+                 events_only: bool = False, schedule_values: np.ndarray | None = None) -> EvalContext:
         """An evaluation's context, the design point's varied parameters written into their groups first
         and, during the design trim, its input conditions held (design.hold_conditions)."""
         if self.layout.design_unknowns:
             design.apply(self.layout, y)
-        ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs)
+        ctx = EvalContext(self.layout, t, y, yd, want_events, want_outputs, schedule_values)
         if self.layout.design_unknowns:
             ctx.schedule_values = design.hold_conditions(self.layout, ctx.schedule_values)
         ctx.events_only = events_only
@@ -165,8 +167,12 @@ class System:
         for g in self.state_checked:
             violations = g.component.state_violations(View(ctx, g))
             if violations:
-                index, what = violations[0]
-                raise g.error(index, f"at t = {t:.6g} s: {what}")
+                raise self.state_error(t, g, *violations[0])
+
+    @staticmethod
+    def state_error(t: float, group, index: int, what: str) -> InputError:
+        """The located error of instance `index` of `group` whose state at t is outside its model's range."""
+        return group.error(index, f"at t = {t:.6g} s: {what}")
 
     def _hold_sampled(self, ctx: EvalContext) -> None:
         for g, (idx, rows) in zip(self.sampled_groups, self._sampled_rows, strict=True):

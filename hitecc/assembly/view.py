@@ -25,7 +25,9 @@ class EvalContext:
     """State of one residual evaluation (shared by all groups)."""
 
     def __init__(self, layout, t: float, y: np.ndarray, yd: np.ndarray, want_events: bool = False,
-                 want_outputs: bool = True):
+                 want_outputs: bool = True, schedule_values: np.ndarray | None = None):
+        """`schedule_values`: the inputs' values when they are not those of the layout's schedules at t
+        (a batched evaluation of several times, hitecc.record.batched; t is then nan)."""
         self.layout = layout
         self.t = float(t)
         self.y = y
@@ -36,7 +38,9 @@ class EvalContext:
         self.outputs: dict[int, dict[str, np.ndarray]] = {}
         # schedules are functions of t alone: the evaluations at one time (a Jacobian's columns) share them
         memo = layout.__dict__.get("_schedule_memo")
-        if memo is not None and memo[0] == self.t:
+        if schedule_values is not None:
+            self.schedule_values = schedule_values
+        elif memo is not None and memo[0] == self.t:
             self.schedule_values = memo[1]
         else:
             self.schedule_values = layout.evaluate_schedules(self.t)

@@ -46,6 +46,9 @@ class Component:
     # interval events: where every input of an instance is a schedule or a constant, their values at
     # the start of a trim are those at its solution, so a trim settles those events before it solves.
     events_read_inputs: ClassVar[bool] = False
+    # True if the kernel reads the evaluation's time (`v.t`) itself, not only through schedule inputs:
+    # a batched evaluation of several output times (hitecc.record.batched) has no single time then.
+    reads_time: ClassVar[bool] = False
     # The input a `control:` annotation on this element writes to.
     actuated: ClassVar[str | None] = None
 

@@ -106,6 +106,7 @@ class LiquidTank(_LiquidNode):
     }
     inputs = {"p_ullage": Input("Pa", 101325.0, (0.0, None), "ullage (pressurant) pressure above the liquid")}
     boundary_keys = {"p": "p_ullage"}
+    reads_time = True  # ullage_rate differences the schedules about v.t
     carried = {"h": "energy"}
     balance_sources = {"mass": ("m_dot",), "energy": ("H_dot", "m_dot")}
     unknowns = {"p": Unknown("Pa", 1e5, differential=True, trim="freeze"),
