@@ -26,6 +26,11 @@ table point c = clamp(x, y), with the twist term that keeps the corners C1:
 
 So Newton iterates that leave the map see a smooth (linear in each coordinate) continuation, and
 (dx, dy) say how far out each point is.
+
+The evaluation (cell search, the two contractions of a cell's 16 coefficients with the powers of t
+and u, the continuation's distances) is one compiled (numba) call for all points and tables,
+`_surface_kernel`: a map is read at one point per element and evaluation, where the numpy version's
+~25 calls on one-element arrays cost ~60 us and the compiled call ~2 us (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -33,6 +38,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+
+JIT = {"cache": True, "error_model": "numpy"}  # numpy's inf/nan on a division by zero; no fastmath
 
 # Cubic Hermite matrix: [p(0), p(1), p'(0), p'(1)] -> power-basis coefficients [1, t, t^2, t^3].
 _L = np.array([[1.0, 0.0, 0.0, 0.0],
@@ -40,9 +48,6 @@ _L = np.array([[1.0, 0.0, 0.0, 0.0],
                [-3.0, 3.0, -2.0, -1.0],
                [2.0, -2.0, 1.0, 1.0]])
 
-_POW = np.arange(4.0)
-_DPOW = np.array([0.0, 0.0, 1.0, 2.0])
-_DPOW_C = np.arange(4.0)
 
 # scipy's cut-off for an undefined Akima slope (all four neighbouring secants equal)
 _BREAK_MULT = 1e-9
@@ -101,8 +106,8 @@ class HermiteGrid:
     """
 
     def __init__(self, x, y, tables):
-        self.x = np.asarray(x, dtype=float)
-        self.y = np.asarray(y, dtype=float)
+        self.x = np.ascontiguousarray(x, dtype=float)
+        self.y = np.ascontiguousarray(y, dtype=float)
         tables = np.asarray(tables, dtype=float)
         if tables.ndim == 2:
             tables = tables[None]
@@ -115,17 +120,7 @@ class HermiteGrid:
         f_x = np.moveaxis(makima_slopes(self.x, np.moveaxis(tables, 1, 2)), 2, 1)
         f_xy = np.moveaxis(makima_slopes(self.x, np.moveaxis(f_y, 1, 2)), 2, 1)
         self.nodes = (tables, f_x, f_y, f_xy)
-        # for `_corner_values`, both axes side by side (row 0: x, row 1: y): the grid's bounds, the interior
-        # knots a cell search needs, and per cell (i, j) its low corner, its widths and the divisors of
-        # the unit-cell derivatives [[1, hx], [hy, hx hy]], rows of one table (one lookup per point)
-        self._lo = np.array([[self.x[0]], [self.y[0]]])
-        self._hi = np.array([[self.x[-1]], [self.y[-1]]])
-        self._x_inner = self.x[1:-1]
-        self._y_inner = self.y[1:-1]
-        x_lo, y_lo = np.meshgrid(self.x[:-1], self.y[:-1], indexing="ij")
-        hx, hy = np.meshgrid(np.diff(self.x), np.diff(self.y), indexing="ij")
-        self._cell = np.array([x_lo, y_lo, hx, hy, np.ones_like(hx), hx, hy, hx * hy])  # (8, nx - 1, ny - 1)
-        self.coef = self._cell_coefficients(tables, f_x, f_y, f_xy)  # (k, nx-1, ny-1, 4, 4)
+        self.coef = np.ascontiguousarray(self._cell_coefficients(tables, f_x, f_y, f_xy))  # (k, nx-1, ny-1, 4, 4)
 
     def _cell_coefficients(self, f, f_x, f_y, f_xy) -> np.ndarray:
         hx = np.diff(self.x)[None, :, None]
@@ -152,39 +147,75 @@ class HermiteGrid:
     def __call__(self, x, y) -> GridValues:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         shape = x.shape
-        x = x.ravel()
-        y = y.ravel()
-        f, f_x, f_y, f_xy, dx, dy = self._corner_values(x, y)
-        value = f + f_x * dx + f_y * dy + f_xy * dx * dy
-        grad_x = f_x + f_xy * dy
-        grad_y = f_y + f_xy * dx
+        surface, dx, dy = self._evaluate(x.ravel(), y.ravel())
         k = self.coef.shape[0]
-        return GridValues(value.reshape((k,) + shape), grad_x.reshape((k,) + shape),
-                          grad_y.reshape((k,) + shape), dx.reshape(shape), dy.reshape(shape))
+        return GridValues(surface[0].reshape((k,) + shape), surface[1].reshape((k,) + shape),
+                          surface[2].reshape((k,) + shape), dx.reshape(shape), dy.reshape(shape))
 
     def values(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(f, outside_x, outside_y) of __call__ without the gradients, for 1-d float arrays x and y of
-        one shape (a kernel that reads the values only; the same numbers, in fewer numpy calls)."""
-        f, f_x, f_y, f_xy, dx, dy = self._corner_values(x, y)
-        return f + f_x * dx + f_y * dy + f_xy * dx * dy, dx, dy
+        one shape (a kernel that reads the values only)."""
+        surface, dx, dy = self._evaluate(x, y)
+        return surface[0], dx, dy
 
-    def _corner_values(self, x, y):
-        """(f, f_x, f_y, f_xy) at the clamped points (k, n) and the distances (dx, dy) beyond the grid.
-        The two axes go through each step together, as rows of one array: at a single point the cost is
-        the number of numpy calls, not their size."""
-        p = np.array((x, y))
-        # np.minimum/np.maximum: np.clip's Python wrapper dominates single-point calls
-        c = np.minimum(np.maximum(p, self._lo), self._hi)
-        # cell index: interior knots at or below the point (a point on the upper edge is in the last cell)
-        i = self._x_inner.searchsorted(c[0], "right")
-        j = self._y_inner.searchsorted(c[1], "right")
-        cell = self._cell[:, i, j]
-        t = ((c - cell[:2]) / cell[2:4])[..., None]  # (2, n, 1): t along x, u along y
-        power, slope = t ** _POW, _DPOW_C * t ** _DPOW  # (2, n, 4): [1, t, t^2, t^3] and its derivative
-        a = self.coef[:, i, j]  # (k, n, 4, 4)
-        # contract u first (shared by f and f_x), then t: a_u[:, 0] from the powers of u, [:, 1] its slopes
-        a_u = np.matmul(a[:, None], np.array((power[1], slope[1]))[..., None])[..., 0]  # (k, 2, n, 4)
-        # [[f, f_x hx], [f_y hy, f_xy hx hy]] / [[1, hx], [hy, hx hy]]: (k, 2, 2, n)
-        d = (a_u[:, :, None] * np.array((power[0], slope[0]))).sum(axis=-1) / cell[4:].reshape(2, 2, -1)
-        dx, dy = p - c
-        return d[:, 0, 0], d[:, 0, 1], d[:, 1, 0], d[:, 1, 1], dx, dy
+    def _evaluate(self, x, y):
+        """((f, df/dx, df/dy) of the continued surface (3, k, n), dx, dy) at 1-d float arrays x and y of
+        one length (_surface_kernel)."""
+        return _surface_kernel(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
+                               self.x, self.y, self.coef)
+
+
+@njit(**JIT)
+def _cell(axis, c):
+    """Index of the cell of `axis` holding c (clamped to the axis): the number of interior knots at or
+    below c (a point on the upper edge is in the last cell)."""
+    lo, hi = 0, axis.size - 2  # the cells 0 .. n - 2
+    while lo < hi:  # the first cell whose upper knot is above c
+        mid = (lo + hi) // 2
+        if axis[mid + 1] <= c:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(**JIT)
+def _surface_kernel(x, y, x_axis, y_axis, coef):
+    """Every table of `coef` (k, nx-1, ny-1, 4, 4) at the points (x, y): (surface, dx, dy) with surface
+    (3, k, n) = E, dE/dx, dE/dy of the continued surface and dx, dy (n) the distances beyond the grid.
+
+    At the clamped point c, in its cell with t = (c_x - x_i)/hx, u = (c_y - y_j)/hy and p = [1, t, t^2,
+    t^3], p' = [0, 1, 2t, 3t^2]: a_u = a p(u) and a_u' = a p'(u) (the u contraction shared by f and
+    f_x), then f = p(t) . a_u, f_x = p'(t) . a_u / hx, f_y = p(t) . a_u' / hy, f_xy = p'(t) . a_u' /
+    (hx hy); E = f + f_x dx + f_y dy + f_xy dx dy, dE/dx = f_x + f_xy dy, dE/dy = f_y + f_xy dx."""
+    k, n = coef.shape[0], x.size
+    surface = np.empty((3, k, n))
+    dx, dy = np.empty(n), np.empty(n)
+    for p in range(n):
+        cx = min(max(x[p], x_axis[0]), x_axis[-1])
+        cy = min(max(y[p], y_axis[0]), y_axis[-1])
+        i, j = _cell(x_axis, cx), _cell(y_axis, cy)
+        hx, hy = x_axis[i + 1] - x_axis[i], y_axis[j + 1] - y_axis[j]
+        t, u = (cx - x_axis[i]) / hx, (cy - y_axis[j]) / hy
+        pt = (1.0, t, t * t, t * t * t)
+        dt = (0.0, 1.0, 2.0 * t, 3.0 * t * t)
+        pu = (1.0, u, u * u, u * u * u)
+        du = (0.0, 1.0, 2.0 * u, 3.0 * u * u)
+        ex, ey = x[p] - cx, y[p] - cy
+        for q in range(k):
+            a = coef[q, i, j]
+            f = f_t = f_u = f_tu = 0.0
+            for m in range(4):
+                a_u = a[m, 0] * pu[0] + a[m, 1] * pu[1] + a[m, 2] * pu[2] + a[m, 3] * pu[3]
+                a_du = a[m, 0] * du[0] + a[m, 1] * du[1] + a[m, 2] * du[2] + a[m, 3] * du[3]
+                f += a_u * pt[m]
+                f_t += a_u * dt[m]
+                f_u += a_du * pt[m]
+                f_tu += a_du * dt[m]
+            f_x, f_y, f_xy = f_t / hx, f_u / hy, f_tu / (hx * hy)
+            surface[0, q, p] = f + f_x * ex + f_y * ey + f_xy * ex * ey
+            surface[1, q, p] = f_x + f_xy * ey
+            surface[2, q, p] = f_y + f_xy * ex
+        dx[p] = ex
+        dy[p] = ey
+    return surface, dx, dy
