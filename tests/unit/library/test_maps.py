@@ -239,3 +239,25 @@ def test_plot_writes_a_non_blank_png(tmp_path, axi5):
 
     pixels = matplotlib.image.imread(out)
     assert pixels[..., :3].std() > 0.05  # not a blank canvas
+
+
+def test_surface_on_a_speed_line_is_scipys_makima_spline_of_that_line():
+    """On a grid line x = x_i the bicubic surface is the 1-D modified-Akima spline of the line's values
+    (module docstring); scipy's Akima1DInterpolator(method="makima") is the independent answer."""
+    from scipy.interpolate import Akima1DInterpolator
+
+    from hitecc.library.maps.hermite import HermiteGrid
+
+    rng = np.random.default_rng(7)
+    x = np.array([0.3, 0.5, 0.7, 0.8, 0.9, 1.0, 1.1])
+    y = np.sort(rng.uniform(1.0, 3.0, 9))
+    tables = rng.normal(size=(2, x.size, y.size)).cumsum(axis=2)
+    grid = HermiteGrid(x, y, tables)
+    points = rng.uniform(y[0], y[-1], 200)
+    for i in (0, 3, x.size - 1):
+        found = grid(np.full(points.size, x[i]), points)
+        for k in range(2):
+            expected = Akima1DInterpolator(y, tables[k, i], method="makima")(points)
+            np.testing.assert_allclose(found.f[k], expected, rtol=1e-12, atol=1e-12)
+            slope = Akima1DInterpolator(y, tables[k, i], method="makima").derivative()(points)
+            np.testing.assert_allclose(found.f_y[k], slope, rtol=1e-10, atol=1e-10)
