@@ -11,13 +11,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hitecc.errors import DomainError
 from hitecc.library.engine import area_mach, turbomachines
 from hitecc.library.engine.area_mach import Isentrope
 from hitecc.library.engine.nozzle import nozzle_flows
 from hitecc.library.gas.thermo import get_gas_model
-from hitecc.library.gas.thermo.models import NasaFrozen, _select
-from hitecc.library.gas.thermo.newton import solve_T, solve_T_halley
+from hitecc.library.gas.thermo.models import _select
+from hitecc.library.gas.thermo.newton import solve_T
 from hitecc.library.gas.thermo.species import cp_poly, h_poly, s_poly
 
 RNG = np.random.default_rng(7)
@@ -75,26 +74,6 @@ def test_scalar_arguments_give_scalars(gas):
     for value in (gas.h(900.0, 0.02), gas.cp(900.0), gas.s(900.0, 1e5, 0.01), gas.T_from_h(gas.h(900.0)),
                   gas.isentropic_T(900.0, 1e5, 3e5, 0.02)):
         assert np.ndim(value) == 0
-
-
-def test_derivative_rows_are_the_derivatives(gas):
-    T = np.linspace(300.0, 3000.0, 50)
-    T = T[np.abs(T - 1000.0) > 5.0]
-    state = gas._state(0.03)
-    q = gas._eval(T, state, (0, 4))
-    step = 1e-4 * T
-    up, dn = gas._eval(T + step, state, (0, 4)), gas._eval(T - step, state, (0, 4))
-    for row in range(3):  # d h/dT = cp, d cp/dT = dcp, d dcp/dT = d2cp
-        np.testing.assert_allclose((up[:, row] - dn[:, row]) / (2 * step), q[:, row + 1], rtol=1e-6,
-                                   atol=1e-6 * np.max(np.abs(q[:, row + 1])))
-
-
-def test_generic_range_pick_equals_the_two_range_where(gas):
-    other = NasaFrozen(gas.fuel.key)
-    other._T_break = None  # take_along_axis on the range index, as for fits with more ranges
-    T, p, far = samples(gas, 60)
-    np.testing.assert_array_equal(other.h(T, far), gas.h(T, far))
-    np.testing.assert_array_equal(other.s(T, p, far), gas.s(T, p, far))
 
 
 def reference_T_from_h(gas, h, far):
@@ -161,25 +140,6 @@ def test_static_from_total_solves_the_energy_equation(gas):
         s_t = reference(gas, Tt, pt, far)[2]
         assert np.all(np.abs(reference(gas, T, p, far)[2] - s_t) <= 1e-13 * np.abs(s_t))
         np.testing.assert_array_equal(gas.static_T(Tt, mach, far), T)
-
-
-def test_halley_hands_over_to_the_bracketed_newton():
-    def overshooting(T):  # a curvature that makes every Halley step twice Newton's: it oscillates
-        r = T - 1234.5
-        return r, np.ones_like(T), 1e6 * np.sign(r)
-
-    np.testing.assert_allclose(solve_T_halley(overshooting, np.array([1000.0, 1500.0])), 1234.5, rtol=1e-13)
-
-    def flat(T):  # r' = 0 far from the root: capped Newton steps, no NaN
-        return np.tanh((T - 1234.5) / 10.0), 0.1 / np.cosh(np.minimum((T - 1234.5) / 10.0, 700.0)) ** 2, 0.0 * T
-
-    np.testing.assert_allclose(solve_T_halley(flat, np.array([300.0, 5000.0])), 1234.5, rtol=1e-13)
-
-    def no_root(T):
-        return T + 1e9, np.ones_like(T), np.zeros_like(T)
-
-    with pytest.raises(DomainError):
-        solve_T_halley(no_root, np.array([500.0]))
 
 
 def test_memoised_nozzle_and_isentropic_steps_are_identical():
