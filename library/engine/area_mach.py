@@ -24,7 +24,7 @@ so it is solved in the regular variable
     u(T) = sign(T - T*) sqrt(ln((rho V)* / (rho V)(T))),    u = +/- sqrt(ln(A/A*)),
 
 which is smooth and increasing in ln T through the sonic point (u ~ alpha (ln T - ln T*), alpha =
-sqrt((g+1)/2)/(g-1) for a perfect gas): Newton from a perfect-gas guess (`_newton_in_bracket`), the
+sqrt((g+1)/2)/(g-1) for a perfect gas): Newton from a perfect-gas guess (compiled: isentrope_kernels.py), the
 bracketed Newton (roots.py) as its safeguard; subsonic branch T* < T < Tt, supersonic
 branch 0.02 T* < T < T* (A/A* up to ~1e4). Near A/A* = 1 the branch Mach numbers are ill-conditioned
 by nature: a relative change eps of the area moves M by ~sqrt(eps).
@@ -42,13 +42,11 @@ import numpy as np
 from hitecc.errors import InputError
 from hitecc.library.gas.thermo.memo import Memo, key_of
 
-from .roots import TOL as ROOT_TOL
+from . import isentrope_kernels as kernels
 from .roots import bracketed_newton
 
 SUBSONIC, SUPERSONIC = "subsonic", "supersonic"
 BRANCHES = (SUBSONIC, SUPERSONIC)
-T_MIN_OVER_SONIC = 0.02  # lower end of the supersonic bracket, T / T*
-T_FLOOR = 10.0  # K, the thermo library's own floor
 
 
 def _f(x):
@@ -83,7 +81,7 @@ class IsentropicState(NamedTuple):
     dln_flux: np.ndarray
 
 
-P_REF = 1.0e5  # Pa: the pressure of the pt-free entropy s(T, P_REF) the states are measured from
+P_REF = kernels.P_REF  # Pa: the pressure of the pt-free entropy s(T, P_REF) the states are measured from
 _sonic_memo = Memo(64)
 _area_memo = Memo(64)  # static T at an area ratio, per (Tt, far, A/A*, branch)
 
@@ -162,17 +160,20 @@ class Isentrope:
         return np.exp(self.ln_flux_sonic)
 
     def at(self, T) -> IsentropicState:
-        """The state at static temperature T (< Tt; T = Tt is the stagnation state); one property call
-        gas.hcsg (h, cp, s(T, P_REF), gamma) and gas.h_drop."""
+        """The state at static temperature T (< Tt; T = Tt is the stagnation state): one compiled call
+        (isentrope_kernels.states: the gas's hcsg and h_drop relations)."""
         T = _f(T)
-        _, cp, s, gamma = self.gas.hcsg(T, self.far)
-        R = self.R
-        with np.errstate(divide="ignore"):  # the stagnation state, V = 0
-            dlnp, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.gas.h_drop(T, self.Tt, self.far))
-            dln_flux = cp / R - 1.0 - cp * T / V2
-        V = np.sqrt(V2)
-        mach = V / np.sqrt(gamma * R * T)
-        return IsentropicState(T, np.exp(self.ln_pt + dlnp), V, mach, self.ln_pt + w, dln_flux)
+        shape = np.broadcast_shapes(T.shape, self.Tt.shape)
+        n = int(np.prod(shape))
+        out = np.empty((5, n))
+        kernels.states(kernels.flat(T, n), *self._flat(n), self.gas.kernel_data, out)
+        p, V, mach, ln_flux, dln_flux = (row.reshape(shape) for row in out)
+        return IsentropicState(np.broadcast_to(T, shape) if T.shape != shape else T, p, V, mach, ln_flux, dln_flux)
+
+    def _flat(self, n: int):
+        """(Tt, far, ln pt, s_ref, R) as contiguous vectors of n entries, for isentrope_kernels.states."""
+        return (kernels.flat(self.Tt, n), kernels.flat(self.far, n), kernels.flat(self.ln_pt, n),
+                kernels.flat(self.s_ref, n), kernels.flat(self.R, n))
 
     def at_pressure(self, p) -> IsentropicState:
         """The state at static pressure p (<= pt): s(T, P_REF) = s(Tt, P_REF) + R ln(p/pt); guess the
@@ -182,33 +183,6 @@ class Isentrope:
         T = self.gas.T_from_s(self.s_ref + self.R * np.log(ratio), P_REF, self.far,
                               T_guess=self.Tt * ratio ** ((g - 1.0) / g))
         return self.at(T)
-
-    def _guess(self, area_ratio, u_target, branch):
-        """ln T of the perfect gas at gamma(T*): near sonic from the slope of u, else by fixed-point
-        iteration of eq. 5.20 (contracting on each branch away from M = 1). The gamma factors are
-        formed once, outside the iteration (the same numbers), and a branch of the guess that no point
-        takes is not computed (numpy's per-call overhead is the cost on one or two points)."""
-        g = self.gamma_sonic
-        ar = np.maximum(area_ratio, 1.0)
-        near = ar < 1.1
-        some_near = near.any()
-        if some_near and near.all():
-            return np.log(self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0))))
-        e = (g + 1.0) / (2.0 * (g - 1.0))
-        M = np.full(ar.shape, 0.3 if branch == SUBSONIC else 2.5)
-        if branch == SUBSONIC:
-            a, b = 2.0 / (g + 1.0), 0.5 * (g - 1.0)
-            for _ in range(6):
-                M = (a * (1.0 + b * M * M)) ** e / ar
-        else:
-            a, b, inv_e = 2.0 / (g - 1.0), 0.5 * (g + 1.0), 1.0 / e
-            for _ in range(6):
-                M = np.sqrt(np.maximum(a * (b * (ar * M) ** inv_e - 1.0), 1.0))
-        far_from_sonic = self.T_sonic * 0.5 * (g + 1.0) / (1.0 + 0.5 * (g - 1.0) * M * M)
-        if not some_near:
-            return np.log(far_from_sonic)
-        near_sonic = self.T_sonic * np.exp(u_target * (g - 1.0) / np.sqrt(0.5 * (g + 1.0)))
-        return np.log(np.where(near, near_sonic, far_from_sonic))
 
     def at_area_ratio(self, area_ratio, branch: str) -> IsentropicState:
         """The state where A/A* = area_ratio (>= 1) on the `branch` ("subsonic" or "supersonic").
@@ -233,73 +207,39 @@ class Isentrope:
         return self.at(T)
 
     def _solve_area_ratio(self, area_ratio, branch: str) -> np.ndarray:
-        if not (area_ratio > 1.0).any():  # A = A*, as a convergent nozzle's throat: the sonic state itself
-            return np.exp(np.log(self.T_sonic))  # (what the solve's exp(x_sonic) gives, to the bit)
-        sign = 1.0 if branch == SUBSONIC else -1.0
-        u_target = sign * np.sqrt(np.log(np.maximum(area_ratio, 1.0)))
-        x_sonic = np.log(self.T_sonic)
-        x0 = self._guess(area_ratio, u_target, branch)
-        if branch == SUBSONIC:
-            lo, hi = x_sonic, np.log(self.Tt)
-        else:
-            lo, hi = np.log(np.maximum(T_MIN_OVER_SONIC * self.T_sonic, T_FLOOR)), x_sonic
+        """Static T at A/A* = area_ratio on the branch: the compiled Newton (isentrope_kernels.area_ratio_T)
+        from the perfect-gas guess; points it does not converge by the safeguarded bracketed Newton."""
+        shape = self.Tt.shape
+        n = self.Tt.size
+        out = np.empty((5, n))
+        subsonic = branch == SUBSONIC
+        args = (kernels.flat(area_ratio, n), kernels.flat(self.Tt, n), kernels.flat(self.far, n),
+                kernels.flat(self.ht, n), kernels.flat(self.s_ref, n), kernels.flat(self.R, n))
+        kernels.area_ratio_T(*args, kernels.flat(self.T_sonic, n), kernels.flat(self._w_sonic, n),
+                             kernels.flat(self.gamma_sonic, n), subsonic, self.gas.kernel_data, out)
+        T = out[0]
+        failed = out[1] != 1.0
+        if failed.any():
+            T = T.copy()
+            T[failed] = self._safeguarded(args, failed, out[2:, failed], subsonic, branch)
+        return T.reshape(shape)
 
-        gas, far, R = self.gas, self.far, self.R
-        # on the supersonic branch T < T* < Tt: the plain difference h(Tt) - h(T) has no cancellation
-        # to speak of (a relative error of a few 1e-16, far below the root's ~1e-14), and costs no
-        # second kernel call; near Tt (the subsonic branch at large A/A*) gas.h_drop keeps its digits
-        plain_drop = branch == SUPERSONIC
+    def _safeguarded(self, args, points, start, subsonic: bool, branch: str) -> np.ndarray:
+        """T at the `points` (a mask) by roots.bracketed_newton on isentrope_kernels.residuals, from the
+        guesses and brackets `start` (3, k) in ln T."""
+        area_ratio, Tt, far, ht, s_ref, R = (np.ascontiguousarray(a[points]) for a in args)
+        w_sonic = np.ascontiguousarray(kernels.flat(self._w_sonic, self.Tt.size)[points])
+        data = self.gas.kernel_data
+        r = np.empty((2, area_ratio.size))
 
-        def residual(x):  # u has the branch's sign: both solvers keep x on the branch's side of x_sonic
-            T = np.exp(x)
-            h, cp, s, _ = gas.hcsg(T, far)
-            _, w, V2 = _pt_free_state(self.s_ref, R, T, s, self.ht - h if plain_drop else gas.h_drop(T, self.Tt, far))
-            u = sign * np.sqrt(np.maximum(self._w_sonic - w, 0.0))
-            slope = -(cp / R - 1.0 - cp * T / V2) / (2.0 * u)  # infinite at the sonic point (u = 0)
-            return u - u_target, slope
+        def residual(x):  # u has the branch's sign: the solver keeps x on the branch's side of x_sonic
+            kernels.residuals(np.ascontiguousarray(x, dtype=float), area_ratio, Tt, far, ht, s_ref, R, w_sonic,
+                              subsonic, data, r)
+            return r[0].copy(), r[1].copy()
 
-        with np.errstate(divide="ignore", invalid="ignore"):  # once for the whole solve, not per iteration
-            x = _newton_in_bracket(residual, x0, lo, hi)
-            if x is None:
-                x = bracketed_newton(residual, x0, lo, hi, what=f"{branch} Mach number at A/A*")
-        return np.exp(np.where(u_target == 0.0, x_sonic, x))
-
-
-NEWTON_MAX_ITER = 8
-
-
-def _newton_in_bracket(residual, x0, lo, hi):
-    """Plain Newton on u(ln T), smooth and increasing on the branch, from the perfect-gas guess. With
-    quadratic convergence the error left after a step s is about C s^2, C estimated from the last two
-    steps (s / s_prev^2); once that is below roots.TOL (1 + |x|), bracketed_newton's own tolerance, the
-    stepped iterate is returned without another residual call (three calls on the supersonic branch
-    instead of four). A step beyond the bracket goes halfway to its end. None if the guess is outside
-    the bracket, a step is not finite or NEWTON_MAX_ITER steps did not converge (then the safeguarded
-    roots.bracketed_newton solves from the guess). On one or two points the cost is numpy's per-call
-    overhead, which the bracketing's bookkeeping about doubles; the root agrees with bracketed_newton's
-    to its tolerance (a few 1e-14 in ln T, the residual's round-off floor near the sonic point).
-    The caller ignores numpy's divide and invalid warnings (a non-finite step is handled here)."""
-    x = np.array(np.broadcast_to(x0, np.shape(lo)), dtype=float)
-    if not ((x > lo) & (x < hi)).all():  # the perfect-gas guess is off (a large subsonic A/A*, T near Tt)
-        return None
-    last = None  # the size of the previous Newton step
-    for _ in range(NEWTON_MAX_ITER):
-        r, slope = residual(x)
-        step = -r / slope  # inside the bracket (not at the sonic point) the slope is finite and positive
-        x_new = x + step
-        if not ((x_new > lo) & (x_new < hi)).all():  # one test in the usual case, where every step lands inside
-            if not np.isfinite(step).all():
-                return None
-            outside = (x_new <= lo) | (x_new >= hi)  # an overshoot (far from the root): halfway to the end
-            x = np.where(outside, 0.5 * (x + np.where(x_new >= hi, hi, lo)), x_new)
-            last = None
-            continue
-        size = float(np.abs(step).max())
-        tol = ROOT_TOL * (1.0 + float(np.abs(x).max()))
-        if size <= tol or last is not None and last > 0.0 and size * size * size / (last * last) <= tol:
-            return x_new
-        x, last = x_new, size
-    return None
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = bracketed_newton(residual, start[0], start[1], start[2], what=f"{branch} Mach number at A/A*")
+        return np.exp(x)
 
 
 def area_ratio_mach(gas, Tt, pt, area_ratio, far=0.0, branch: str = SUBSONIC):

@@ -158,6 +158,13 @@ class PerfectGas(GasModel):
         self.cp_value = float(cp)
         self.gamma_value = float(gamma)
         self.R_value = self.cp_value * (self.gamma_value - 1.0) / self.gamma_value
+        # the compiled kernels' packed data of this gas (kernels.pack), for compiled consumers (the
+        # nozzle's isentrope: library/engine/isentrope_kernels.py): one range of NASA coefficients
+        # a1 = cp, a7 = -cp ln T_REF (h = cp T, s0 = cp ln(T/T_REF)), the same for the three building
+        # blocks (far changes nothing), one species (no mixing entropy), p0 = P_REF
+        a = np.array([self.cp_value, 0.0, 0.0, 0.0, 0.0, 0.0, -self.cp_value * np.log(T_REF)])
+        self.kernel_data = kernels.pack(np.tile(a, (3, 1, 1)), np.zeros(0), np.full((3, 1), self.R_value / R_UNIVERSAL),
+                                        1.0, np.full(3, self.R_value), P_REF, R_UNIVERSAL)
 
     def _shape(self, *args):
         return np.broadcast_shapes(*(np.shape(a) for a in args if a is not None))
@@ -290,6 +297,7 @@ class NasaFrozen(GasModel):
         self._block_R = R_UNIVERSAL * self._block_moles.sum(axis=-1)
         self._data = kernels.pack(np.stack([mix._a_air, mix._a_burn, mix._a_fuel]), mix.breaks[1:-1],
                                   self._block_moles, self.far_stoich, self._block_R, self.p0, R_UNIVERSAL)
+        self.kernel_data = self._data  # for compiled consumers (library/engine/isentrope_kernels.py)
 
     # --- the compiled kernels
     def _call(self, kind, out, *args):

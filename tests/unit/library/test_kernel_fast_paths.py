@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hitecc.errors import InputError
+from hitecc.library.engine import isentrope_kernels as kernels
 from hitecc.library.engine.area_mach import SUBSONIC, SUPERSONIC, Isentrope
 from hitecc.library.engine.nozzle_flow import _check_inputs
 from hitecc.library.gas.thermo import get_gas_model
@@ -51,7 +52,10 @@ def test_area_ratio_guess_unchanged(branch, ratios):
     flow = Isentrope(gas, np.array([1330.0, 900.0]), np.array([3e5, 2e5]), np.array([0.022, 0.0]))
     ar = np.array(ratios)
     u = (1.0 if branch == SUBSONIC else -1.0) * np.sqrt(np.log(ar))
-    np.testing.assert_array_equal(flow._guess(ar, u, branch), _guess_reference(flow, ar, u, branch))
+    out = np.empty((5, 2))  # the compiled solve's guesses (row 2), same operations per point
+    kernels.area_ratio_T(ar, flow.Tt, flow.far, flow.ht, flow.s_ref, flow.R, flow.T_sonic, flow._w_sonic,
+                         flow.gamma_sonic, branch == SUBSONIC, gas.kernel_data, out)
+    np.testing.assert_allclose(out[2], _guess_reference(flow, ar, u, branch), rtol=1e-15, atol=0)
 
 
 def test_nozzle_input_check_still_names_the_culprit():

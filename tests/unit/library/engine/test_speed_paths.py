@@ -14,6 +14,7 @@ from hitecc.library.gas.thermo import get_gas_model
 
 @pytest.mark.parametrize("branch", [SUBSONIC, SUPERSONIC])
 def test_plain_newton_area_mach_root_matches_the_bracketed_newton(branch, monkeypatch):
+    """The compiled Newton's roots are the safeguarded bracketed Newton's (roots.py) to round-off."""
     gas = get_gas_model("nasa-frozen", fuel="jet-a")
     rng = np.random.default_rng(7)
     Tt = rng.uniform(300.0, 2200.0, 60)
@@ -23,7 +24,14 @@ def test_plain_newton_area_mach_root_matches_the_bracketed_newton(branch, monkey
     # point by point, as an element calls it (the plain Newton runs while every point converges)
     fast = np.concatenate([Isentrope(gas, Tt[k:k + 1], np.array([2e5]), far[k:k + 1])
                            ._solve_area_ratio(ratio[k:k + 1], branch) for k in range(60)])
-    monkeypatch.setattr(area_mach, "_newton_in_bracket", lambda *args: None)  # the safeguarded solve only
+    # the safeguarded solve only: every point handed to the bracketed Newton from the compiled guess
+    kernel = area_mach.kernels.area_ratio_T
+
+    def unconverged(*args):
+        kernel(*args)
+        args[-1][1] = 0.0
+
+    monkeypatch.setattr(area_mach.kernels, "area_ratio_T", unconverged)
     slow = flow._solve_area_ratio(ratio, branch)
     # both converge to the residual's round-off floor (a few 1e-14 in ln T)
     np.testing.assert_allclose(fast, slow, rtol=2e-13)
