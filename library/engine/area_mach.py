@@ -92,35 +92,29 @@ def _pt_free(gas, Tt, far):
 
     s_ref = s(Tt, P_REF); the sonic state has ln p* - ln pt = dlnp_sonic and ln (rho V)* - ln pt =
     w_sonic (Isentrope.at's pt-free parts), so a finite-difference column that moves only pt (or
-    nothing the isentrope reads) reuses the static-temperature inversion. Identical inputs give the
-    identical numbers, whether memoised or not.
+    nothing the isentrope reads) reuses the static-temperature inversion. One compiled call
+    (isentrope_kernels.sonic_states); a point whose sonic T it does not converge takes gas.static_T's
+    (the safeguarded inversion) and is computed again from it. Identical inputs give the identical
+    numbers, whether memoised or not.
     """
     key = (gas, key_of(Tt), key_of(far))
     found = _sonic_memo.get(key)
     if found is None:
-        ht, cp_t, s_ref, _ = gas.hcsg(Tt, far)
-        R = gas.R(Tt, far)
-        T_sonic = _f(gas.static_T(Tt, 1.0, far, totals=(ht, cp_t)))
-        if T_sonic.shape != Tt.shape:
-            T_sonic = np.broadcast_to(T_sonic, Tt.shape)
-        h, _, s, g = gas.hcsg(T_sonic, far)
-        dlnp, w, _ = _pt_free_state(s_ref, R, T_sonic, s, ht - h)  # V*^2 = gamma R T* > 0: no cancellation
-        found = tuple(np.asarray(x, dtype=float) for x in (ht, s_ref, R, T_sonic, dlnp, w, g))
+        n = Tt.size
+        Tt_flat, far_flat = kernels.flat(Tt, n), kernels.flat(far, n)
+        out = np.empty((8, n))
+        T_sonic = np.zeros(n)
+        kernels.sonic_states(Tt_flat, far_flat, T_sonic, gas.kernel_data, out)
+        failed = out[7] != 1.0
+        if failed.any():
+            T_sonic[failed] = gas.static_T(Tt_flat[failed], 1.0, far_flat[failed])
+            kernels.sonic_states(Tt_flat, far_flat, T_sonic, gas.kernel_data, out)
+        found = tuple(row.reshape(Tt.shape) for row in out[:7])
         for x in found:
-            if x.flags.writeable:
-                x.flags.writeable = False  # shared by every Isentrope of these totals
-        if Tt.size <= 256:
+            x.flags.writeable = False  # shared by every Isentrope of these totals
+        if n <= 256:
             _sonic_memo.put(key, found)
     return found
-
-
-def _pt_free_state(s_ref, R, T, s, h_drop):
-    """(ln p - ln pt, ln(rho V) - ln pt, V^2) at static T from s(T, P_REF) and h(Tt) - h(T).
-    At T = Tt (V = 0) w is -inf: a caller that can get there ignores numpy's divide warning."""
-    V2 = np.maximum(2.0 * h_drop, 0.0)
-    dlnp = (s - s_ref) / R
-    w = dlnp - np.log(R * T) + 0.5 * np.log(V2)
-    return dlnp, w, V2
 
 
 class Isentrope:
@@ -163,8 +157,8 @@ class Isentrope:
         """The state at static temperature T (< Tt; T = Tt is the stagnation state): one compiled call
         (isentrope_kernels.states: the gas's hcsg and h_drop relations)."""
         T = _f(T)
-        shape = np.broadcast_shapes(T.shape, self.Tt.shape)
-        n = int(np.prod(shape))
+        shape = self.Tt.shape if T.shape == self.Tt.shape else np.broadcast_shapes(T.shape, self.Tt.shape)
+        n = self.Tt.size if shape == self.Tt.shape else int(np.prod(shape))
         out = np.empty((5, n))
         kernels.states(kernels.flat(T, n), *self._flat(n), self.gas.kernel_data, out)
         p, V, mach, ln_flux, dln_flux = (row.reshape(shape) for row in out)

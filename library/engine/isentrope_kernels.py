@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from hitecc.library.gas.thermo.kernels import D_P0, gas_R, h_drop, mixing_entropy, rows, weights
+from hitecc.library.gas.thermo.kernels import D_P0, gas_R, h_drop, mixing_entropy, rows, static_T, weights
 
 from .roots import TOL as ROOT_TOL
 
@@ -136,6 +136,32 @@ def area_ratio_T(area_ratio, Tt, far, ht, s_ref, R, T_sonic, w_sonic, g_sonic, s
                 x, last = x_new, size
         out[0, i] = math.exp(x)
         out[1, i] = 1.0 if converged else 0.0
+
+
+@njit(**JIT)
+def sonic_states(Tt, far, T_sonic, d, out):
+    """Everything of the isentrope of totals (Tt, far) that does not depend on pt (area_mach._pt_free):
+    out (8, n) = (h(Tt), s_ref = s(Tt, P_REF), R, T*, ln p* - ln pt, ln (rho V)* - ln pt, gamma(T*),
+    converged 1.0/0.0). T* is the static T at Mach 1 by the gas kernels' Halley iteration (static_T)
+    where T_sonic holds no positive value, else T_sonic's (the caller's solve of the points Halley did
+    not converge); V*^2 = 2 (h(Tt) - h(T*)) = gamma R T* > 0 has no cancellation."""
+    for i in range(Tt.size):
+        w0, w1, w2, lnp_term, s_mix = _entropy_terms(far[i], d)
+        R = gas_R(w0, w1, w2, d)
+        ht, cp_t, _, _, s0, a1 = rows(Tt[i], w0, w1, w2, d)
+        s_ref = s0 + a1 * math.log(Tt[i]) - lnp_term + s_mix
+        T, ok = T_sonic[i], 1.0
+        if not T > 0.0:
+            T, ok, _ = static_T(Tt[i], 1.0, w0, w1, w2, R, ht, cp_t, d)
+        h, cp, _, _, s0, a1 = rows(T, w0, w1, w2, d)
+        s = s0 + a1 * math.log(T) - lnp_term + s_mix
+        dlnp = (s - s_ref) / R
+        V2 = _positive_part(2.0 * (ht - h))
+        out[0, i], out[1, i], out[2, i], out[3, i] = ht, s_ref, R, T
+        out[4, i] = dlnp
+        out[5, i] = dlnp - math.log(R * T) + 0.5 * math.log(V2)
+        out[6, i] = cp / (cp - R)
+        out[7, i] = ok
 
 
 @njit(**JIT)
