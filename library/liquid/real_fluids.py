@@ -1,10 +1,11 @@
-"""Real-fluid liquid models: CoolProp equations of state, tabulated once, evaluated with numpy.
+"""Real-fluid liquid models: CoolProp equations of state, tabulated once, evaluated by compiled kernels.
 
 `TabulatedFluid` has the interface of `ConstantLiquid` (`properties(p, h)`, `h_from_T(p, T)`,
 `T_min`, `T_max`) plus the boiling guard (`boiling`, `saturation_pressure`, `saturation_temperature`,
 `describe`, `out_of_range`). The tables are built from CoolProp's Helmholtz equations of state and
 transport correlations on first use, cached on disk (see `cache_dir`), and from then on every call is
-a few vectorised numpy operations: no CoolProp call and no Python loop per point.
+one compiled loop over its points (table_kernels.py, numba): no CoolProp call and no Python loop per
+point.
 
 Why tables over (p, T) and not (p, h)
 -------------------------------------
@@ -24,7 +25,7 @@ so the liquid-vapour jump sits on a grid line and never rings into the liquid, a
 pseudo-critical rise of cp is approached monotonically from both sides. In (p, h) the same seam is
 the saturated-liquid enthalpy h_l(p), whose slope dh_l/dp is infinite at the critical point, and the
 two-phase band would sit inside the grid. The price of (p, T) is that T(p, h) needs a Newton
-iteration; it runs vectorised on the table's own h(x, u), with bisection safeguard, to machine
+iteration; it runs on the table's own h(x, u), point by point, with bisection safeguard, to machine
 precision, so T(p, h) and `h_from_T` are exact inverses of each other.
 
 Interpolated quantities: h, ln rho, ln cp, ln mu, ln k (logarithms keep them positive and flatten
@@ -65,6 +66,7 @@ from pathlib import Path
 import numpy as np
 
 from hitecc.errors import DomainError
+from hitecc.library.liquid import table_kernels
 
 TABLE_FORMAT = 2  # bump when the node layout or the stored arrays change (invalidates caches)
 QUANTITIES = ("h", "ln_rho", "ln_cp", "ln_mu", "ln_k")
@@ -107,7 +109,8 @@ COOLPROP_FLUIDS: dict[str, FluidSpec] = {
 
 
 # ---------------------------------------------------------------------------------------------
-# Piecewise cubic and bicubic Hermite evaluation (numpy only)
+# Piecewise cubic and bicubic Hermite coefficients (built with numpy and scipy; evaluated by the
+# compiled kernels of table_kernels.py)
 # ---------------------------------------------------------------------------------------------
 
 _HERMITE = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [-3.0, 3.0, -2.0, -1.0], [2.0, -2.0, 1.0, 1.0]])
@@ -162,107 +165,16 @@ def _patch_coefficients(x, u, f, near_critical) -> np.ndarray:
     return np.ascontiguousarray(coeff)
 
 
-class _PatchGrid:
-    """Bicubic patches on a grid of cells with edges `x_edges` x `u_edges`. Blocks of cells may have
-    different nodal derivatives on a common edge (C0 there). Beyond the outer edges every quantity
-    is extended by its first-order Taylor polynomial with the cross term, f + f_x dx + f_u du +
-    f_xu dx du, which keeps it C1; that extension is built into the basis vectors (`_basis`).
-
-    Layouts (chosen so that each evaluation is one gather and one small batched matmul):
-    coeff[i, j, 4 m + k, q] for all quantities, h_coeff[i, j, m, k] and h_left[i, m, j] for h."""
-
-    def __init__(self, x_edges, u_edges, coeff):
-        self.x_edges, self.u_edges = x_edges, u_edges
-        self.hx, self.hu = np.diff(x_edges), np.diff(u_edges)
-        self._x_inner = np.ascontiguousarray(x_edges[1:-1])
-        cx, cu, nq = coeff.shape[:3]
-        self.coeff = np.ascontiguousarray(coeff.transpose(0, 1, 3, 4, 2).reshape(cx, cu, 16, nq))
-        self.h_coeff = np.ascontiguousarray(coeff[:, :, H])
-        self.h_left = np.ascontiguousarray(coeff[:, :, H, :, 0].transpose(0, 2, 1))
-        # the same arrays with the cell axes flattened: a gather by flat cell index (np.take) is
-        # cheaper than indexing two axes
-        self._cu = cu
-        self._coeff_flat = self.coeff.reshape(cx * cu, 16, nq)
-        self._h_coeff_flat = self.h_coeff.reshape(cx * cu, 4, 4)
-
-    def x_basis(self, x):
-        """(cell index, (n, 2, 4) basis, flat index of the cell row): row 0 of the basis gives values,
-        row 1 d/dx, for sum_m row[m] c[m, k]; cell (i, j) is flat index i * (u cells) + j."""
-        # the cell = the number of interior edges <= x: clamped to the first/last cell without
-        # further operations (and the method searchsorted, like take, costs less than np.searchsorted)
-        i = self._x_inner.searchsorted(x, side="right")
-        hx = self.hx[i]
-        return i, _basis((x - self.x_edges[i]) / hx, hx), i * self._cu
-
-    def h_edges(self, xb):
-        """h on every u-cell's left edge at each point's x: (n, u cells)."""
-        i, basis, _ = xb
-        return (basis[:, :1] @ self.h_left.take(i, axis=0))[:, 0]
-
-    def h_cubic(self, xb, j):
-        """Coefficients b[n, k] of the cubic h(s) on u-cell j (an array, or one int for all points) at
-        each point's x."""
-        _, basis, row = xb
-        return (basis[:, :1] @ self._h_coeff_flat.take(row + j, axis=0))[:, 0]
-
-    def evaluate(self, xb, j, s):
-        """f, f_x, f_u (each (quantities, n)) on u-cells j at local coordinates s."""
-        _, basis, row = xb
-        ub = _basis(s, self.hu[j])
-        # the rows (x value, u value), (x slope, u value), (x value, u slope) of the tensor products,
-        # written in place (cheaper than gathering the basis rows by fancy indexing)
-        products = np.empty((len(s), 3, 4, 4))
-        np.multiply(basis[:, :, :, None], ub[:, :1, None, :], out=products[:, :2])
-        np.multiply(basis[:, :1, :, None], ub[:, 1:, None, :], out=products[:, 2:])
-        m = products.reshape(len(s), 3, 16) @ self._coeff_flat.take(row + j, axis=0)  # (n, 3, quantities)
-        return m.transpose(1, 2, 0)  # f, f_x, f_u
-
-    def u_cell(self, u, lo, hi):
-        """u-cell of u (searched between cells lo and hi) and the local coordinate s."""
-        j = np.minimum(np.maximum(self.u_edges.searchsorted(u, side="right") - 1, lo), hi)
-        return j, (u - self.u_edges[j]) / self.hu[j]
-
-
-class _XCubic:
-    """A function of x alone on the grid's x cells (cubic Hermite from nodal values and slopes)."""
-
-    def __init__(self, x_edges, values, slopes):
-        hx = np.diff(x_edges)
-        g = np.stack([values[:-1], values[1:], slopes[:-1] * hx, slopes[1:] * hx], axis=1)
-        self.coeff = g @ _HERMITE.T  # (cells, 4): powers of t
-
-    def __call__(self, xb):
-        i, basis, _ = xb
-        return (basis[:, :1] @ self.coeff.take(i, axis=0)[:, :, None])[:, 0, 0]
-
-
-def _basis(t, h):
-    """(n, 2, 4) Hermite-power basis at local coordinate t of cells of width h: [t^m, d(t^m)/dx]
-    for t in [0, 1], and outside the linear extension [t_c^m + m t_c^(m-1) (t - t_c), const]."""
-    tc = np.minimum(np.maximum(t, 0.0), 1.0)  # = np.clip, without its Python-level overhead
-    d = t - tc
-    out = np.empty(t.shape + (2, 4))
-    out[:, :, 0] = _ONE_ZERO
-    out[:, 0, 1] = t
-    if d.any():  # some t outside [0, 1] (or NaN)
-        out[:, 0, 2] = tc * (tc + 2 * d)
-        out[:, 0, 3] = tc * tc * (tc + 3 * d)
-    else:  # the usual case, d = 0: the same numbers (tc + 0 = tc) with fewer operations
-        tt = tc * tc
-        out[:, 0, 2] = tt
-        out[:, 0, 3] = tt * tc
-    out[:, 1, 1] = 1.0 / h
-    out[:, 1, 2] = 2.0 * tc / h
-    out[:, 1, 3] = 3.0 * tc * tc / h
-    return out
-
-
-_ONE_ZERO = np.array([1.0, 0.0])  # the basis' constant column (value 1, slope 0)
-_HORNER_FACTORS = np.array([[[1.0], [2.0]], [[1.0], [3.0]]])  # (c2, 2 c2), (c3, 3 c3): see _solve_new
+def _x_cubic(x_edges, values, slopes) -> np.ndarray:
+    """Power coefficients (cells, 4) in t of the cubic Hermite function of x alone through nodal
+    `values` and `slopes` on the x cells (the seam temperature T_s(x))."""
+    hx = np.diff(x_edges)
+    g = np.stack([values[:-1], values[1:], slopes[:-1] * hx, slopes[1:] * hx], axis=1)
+    return g @ _HERMITE.T
 
 
 class _Cubic1D:
-    """A cubic spline y(x) (scipy coefficients), evaluated with numpy, extended linearly outside."""
+    """A cubic spline y(x) (scipy coefficients), evaluated by a compiled kernel, extended linearly outside."""
 
     def __init__(self, x, y):
         from scipy.interpolate import CubicSpline
@@ -270,33 +182,19 @@ class _Cubic1D:
         spline = CubicSpline(x, y)
         self.x, self.c = np.asarray(x, float), spline.c
         self.d0, self.d1 = float(spline(x[0], 1)), float(spline(x[-1], 1))
+        self.packed = table_kernels.pack_cubic(self.x, self.c, self.d0, self.d1)
 
     def __call__(self, x):
-        """(y, dy/dx) at x."""
+        """(y, dy/dx) at x (any shape)."""
         x = np.asarray(x, dtype=float)
-        xc = np.minimum(np.maximum(x, self.x[0]), self.x[-1])  # np.clip without its overhead
-        i = np.minimum(np.maximum(self.x.searchsorted(xc, side="right") - 1, 0), len(self.x) - 2)
-        d = xc - self.x[i]
-        c = self.c.take(i, axis=1)
-        y = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
-        dy = (3 * c[0] * d + 2 * c[1]) * d + c[2]
-        dy = np.where(x < self.x[0], self.d0, np.where(x > self.x[-1], self.d1, dy))
-        return y + dy * (x - xc), dy
+        flat = np.array(x, dtype=float).reshape(-1)  # a writeable contiguous copy: the kernel's one signature
+        y, dy = np.empty_like(flat), np.empty_like(flat)
+        table_kernels.cubic(self.packed, flat, y, dy)
+        return y.reshape(x.shape), dy.reshape(x.shape)
 
     def value(self, x):
-        """y at x (the first of `__call__`'s results, without computing the slope where it is not needed)."""
-        x = np.asarray(x, dtype=float)
-        if not (x.size and self.x[0] <= x.min() and x.max() <= self.x[-1]):  # outside (or NaN, or empty)
-            return self(x)[0]  # the linear extension
-        return self.value_inside(x)
-
-    def value_inside(self, x):
-        """y at x (a float array) within [x[0], x[-1]]; the same numbers as `__call__`'s y there."""
-        # searchsorted(side="right") is >= 1 for x >= x[0]: only the last knot needs the clamp
-        i = np.minimum(self.x.searchsorted(x, side="right") - 1, len(self.x) - 2)
-        d = x - self.x[i]
-        c0, c1, c2, c3 = self.c.take(i, axis=1)
-        return ((c0 * d + c1) * d + c2) * d + c3  # = __call__'s y + dy (x - xc), x = xc inside
+        """y at x (the first of `__call__`'s results)."""
+        return self(x)[0]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -446,10 +344,16 @@ def load_nodes(name: str, spec: FluidSpec, use_cache: bool = True) -> dict[str, 
 # ---------------------------------------------------------------------------------------------
 
 
+# the keys of `properties` and their rows in the kernel's output
+_PROPERTY_ROWS = tuple(zip(("T", "rho", "drho_dp", "drho_dh", "cp", "mu", "k"),
+                           range(table_kernels.OUT_T, table_kernels.OUT_K + 1), strict=True))
+
+
 class TabulatedFluid:
     """A CoolProp fluid on (ln p, T) tables; same interface as `ConstantLiquid` plus the boiling guard.
 
-    All methods take arrays (or scalars) of p [Pa], h [J/kg] or T [K] and work elementwise.
+    All methods take arrays (or scalars) of p [Pa], h [J/kg] or T [K] and work elementwise. The
+    evaluation is compiled (table_kernels.py): each call is one loop over its points.
     """
 
     def __init__(self, name: str, spec: FluidSpec, nodes: dict[str, np.ndarray], coeff: np.ndarray | None = None):
@@ -464,12 +368,12 @@ class TabulatedFluid:
         if coeff is None:
             coeff = table_coefficients(spec, nodes)
         seam = _seam(x_sub, nodes["T_sat"], self.T_critical, self._x_c, spec.T_max)
-        self._grid = _PatchGrid(np.concatenate([x_sub, x_sup[1:]]), np.concatenate([u_liq, u_vap[1:]]), coeff)
+        x_edges, u_edges = np.concatenate([x_sub, x_sup[1:]]), np.concatenate([u_liq, u_vap[1:]])
         self._nl, self._nu = nul, coeff.shape[1]  # liquid-side cells are 0 .. nl-1
-        self._T_seam = _XCubic(self._grid.x_edges, *seam(self._grid.x_edges))
+        # ln p is floored at 1e-3 p_min: a (non-physical) p <= 0 from a Newton iterate stays finite
+        self._table = table_kernels.pack_table(x_edges, u_edges, coeff, _x_cubic(x_edges, *seam(x_edges)), nul,
+                                               self.T_min, self.T_max, 1e-3 * self.p_min, self.p_critical)
         self._ln_p_vp = _Cubic1D(nodes["T_vp"], nodes["ln_p_vp"])
-        # temperatures where saturation_pressure is the plain spline (no extension, no NaN)
-        self._T_vp_range = (float(self._ln_p_vp.x[0]), min(float(self._ln_p_vp.x[-1]), self.T_critical))
         # enthalpy bounds of the table over its whole pressure range (h(p, T_min) and h(p, T_max)
         # depend on p: for hydrogen at 300 K, h(10 MPa) exceeds h(0.1 MPa) by 47 kJ/kg)
         p_sweep = np.geomspace(self.p_min, self.p_max, 64)
@@ -478,201 +382,112 @@ class TabulatedFluid:
 
     # ---- coordinates -----------------------------------------------------------------------
     def _x(self, p):
-        # ln p; a (non-physical) p <= 0 from a Newton iterate is floored so the numbers stay finite
-        return np.log(np.maximum(p, 1e-3 * self.p_min))
+        """ln p of a 1-d float64 array, floored at 1e-3 p_min (the kernels' own x)."""
+        x = np.empty(len(p))
+        table_kernels.ln_pressure(self._table, p, x)
+        return x
 
     @staticmethod
     def _flat(*arrays):
-        if all(type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 for a in arrays) and len(
-                {a.shape for a in arrays}) == 1:  # the common case (node arrays): no broadcasting needed
-            return arrays[0].shape, list(arrays)
+        """(shape, the arrays broadcast together as 1-d contiguous writeable float64 arrays): the one
+        argument type of the compiled kernels."""
+        first = arrays[0]
+        if type(first) is np.ndarray and first.ndim == 1 and first.dtype == np.float64 and first.flags.carray:
+            shape, flat = first.shape, [first]
+            for a in arrays[1:]:  # the common cases (node arrays, and an array with a scalar T): no broadcasting
+                if type(a) is np.ndarray and a.shape == shape and a.dtype == np.float64 and a.flags.carray:
+                    flat.append(a)
+                elif type(a) is float:
+                    b = np.empty(shape)
+                    b.fill(a)  # (np.full costs three times as much)
+                    flat.append(b)
+                else:
+                    break
+            else:
+                return shape, flat
         arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays))
-        return arrays[0].shape, [a.ravel() for a in arrays]
+        return arrays[0].shape, [np.array(a, dtype=float).reshape(-1) for a in arrays]  # copies: C, writeable
 
-    def _u_cell(self, T, T_s):
-        """u-cell and local coordinate of temperature T (seam temperature T_s)."""
-        vapour = T > T_s
-        u = np.where(vapour, 1.0 + (T - T_s) / (self.T_max - T_s), (T - self.T_min) / (T_s - self.T_min))
-        j, s = self._grid.u_cell(u, np.where(vapour, self._nl, 0), np.where(vapour, self._nu - 1, self._nl - 1))
-        return j, s
+    def _check(self, status):
+        """Raise the DomainError of a kernel's status (a table bug: neither happens on a sound table)."""
+        if status == table_kernels.NOT_MONOTONIC:  # pragma: no cover
+            raise DomainError(f"{self.name}: enthalpy not monotonic in the table")
+        if status == table_kernels.NOT_CONVERGED:  # pragma: no cover
+            raise DomainError(f"{self.name}: T(p, h) iteration did not converge")
 
-    def _T(self, j, s, T_s):
-        u = self._grid.u_edges[j] + s * self._grid.hu[j]
-        liquid = u <= 1.0
-        if liquid.all():  # the usual case: the vapour-side formula is not needed
-            return self.T_min + u * (T_s - self.T_min)
-        return np.where(liquid, self.T_min + u * (T_s - self.T_min), T_s + (u - 1.0) * (self.T_max - T_s))
-
-    def _h_saturated_liquid(self, xb):
-        c0, c1, c2, c3 = self._grid.h_cubic(xb, self._nl - 1).T
-        return ((c3 + c2) + c1) + c0  # the cubic at s = 1 in h_from_T's Horner order: same rounding
+    @staticmethod
+    def _state(out, cells):
+        """`_solve`'s result from a kernel's output rows: (x cell, u cell j, local s, vapour side,
+        two-phase band, h_l, h_v), the seam enthalpies h_l, h_v of saturated liquid and vapour."""
+        return (cells[table_kernels.I_X], cells[table_kernels.J_U], out[table_kernels.OUT_S],
+                cells[table_kernels.VAPOUR].astype(bool), cells[table_kernels.BAND].astype(bool),
+                out[table_kernels.OUT_H_L], out[table_kernels.OUT_H_V])
 
     def _solve(self, x, h):
-        """Table state at (x = ln p, h): x basis, u-cell j, local s, vapour side, two-phase band, the
-        seam enthalpies h_l and h_v, and whether any point is in the band.
+        """Table state at (x = ln p, h), 1-d float64 arrays: `_state`'s tuple.
 
         At each point's x, h is a piecewise cubic in u: the cell is found from the cell-edge values,
         then Newton runs on that cell's cubic (bracketed fallback; beyond the grid the extension is
-        linear and solved in one step). The last call's result is kept: the state checks at an output
-        time (`out_of_range`, `boiling`) ask about the states whose properties were just computed."""
+        linear and solved in one step): table_kernels.solve. The last call's result is kept (also by
+        `properties`): the state checks at an output time (`out_of_range`, `boiling`) ask about the
+        states whose properties were just computed."""
         found = self._last_solve_at(x, h)
         if found is not None:
             return found
-        result = self._solve_new(x, h)
-        self._last_solve = ((x.tobytes(), h.tobytes()), result)
-        return result
+        out, cells = np.empty((table_kernels.N_SOLVE, len(x))), np.empty((table_kernels.N_CELLS, len(x)), np.int64)
+        self._check(table_kernels.solve(self._table, x, h, out, cells))
+        self._last_solve = ((x.tobytes(), h.tobytes()), out, cells)
+        return self._state(out, cells)
 
     def _last_solve_at(self, x, h):
         """The kept `_solve` result if it was computed at these very (x, h) (compared bit for bit:
         cheaper than np.array_equal, and equal bits give equal results), else None."""
         last = self.__dict__.get("_last_solve")
         if last is not None and last[0] == (x.tobytes(), h.tobytes()):
-            return last[1]
+            return self._state(last[1], last[2])
         return None
-
-    def _solve_new(self, x, h):
-        """`_solve` without the kept result; also returns whether any point is in the two-phase band.
-        The work of a side of the seam, of the band and of the extrapolation beyond the grid is skipped
-        when no point needs it (calls on a few points cost numpy's per-operation overhead, not
-        arithmetic); the numbers are those of the general formulas."""
-        xb = self._grid.x_basis(x)
-        left = self._grid.h_edges(xb)  # (n, cells)
-        nl = self._nl
-        h_l, h_v = self._h_saturated_liquid(xb), left[:, nl]
-        vapour = h > h_l
-        band = vapour & (h < h_v)
-        any_band = bool(band.any())
-        if any_band:
-            vapour &= ~band
-        # u-cell: from the number of cell left edges at or below h on the point's side of the seam
-        hc = h[:, None]
-        n_vapour = np.count_nonzero(vapour)
-        if n_vapour:
-            j = j_vapour = np.maximum(nl - 1 + (left[:, nl:] <= hc).sum(axis=1), nl)
-        if n_vapour < len(h) or not n_vapour:  # (no point at all: the liquid branch, on empty arrays)
-            j = np.minimum(np.maximum((left[:, :nl] <= hc).sum(axis=1) - 1, 0), nl - 1)
-            if n_vapour:  # points on both sides
-                j = np.where(vapour, j_vapour, j)
-        coefficients = self._grid.h_cubic(xb, j)
-        c0, c1, c2, c3 = coefficients.T
-        h1 = c0 + c1 + c2 + c3
-        dh = h - c0
-        s = dh / np.where(h1 != c0, h1 - c0, 1.0)
-        inside = (s >= -1e-9) & (s <= 1.0 + 1e-9)  # h on a cell edge may round to just outside it
-        s_inside = np.minimum(np.maximum(s, 0.0), 1.0)
-        if inside.all():  # the usual case: no point beyond the grid
-            s = s_inside
-        else:
-            s = np.where(inside, s_inside, np.where(s < 0.0, dh / c1, 1.0 + (h - h1) / (c1 + 2 * c2 + 3 * c3)))
-            if not np.all(inside | (j == 0) | (j == self._nu - 1) | band):  # pragma: no cover - table bug
-                raise DomainError(f"{self.name}: enthalpy not monotonic in the table")
-        # rows (c2, 2 c2) and (c3, 3 c3): Horner's scheme for the cubic and its slope in one pass of
-        # 2-row operations, the same numbers as ((c3 s + c2) s + c1) and ((3 c3 s + 2 c2) s + c1)
-        (c2_rows, c3_rows) = coefficients.T[2:, None, :] * _HORNER_FACTORS
-        # Each point stops at its own convergence (it keeps the s of the step that was <= 1e-9), so a
-        # point's result does not depend on the other points of the call: the properties of a batch are
-        # those of its points called one by one, to the last bit (a Jacobian's perturbed nodes are
-        # computed in one call: hitecc.assembly.partial).
-        active = inside.copy()  # the points outside the grid were solved in closed form above
-        for _ in range(8):  # plain Newton, clipped to the cell: converges in 2-4 steps on these cubics
-            rows = c3_rows * s
-            rows += c2_rows
-            rows *= s
-            rows += c1  # rows[0]: (c3 s + c2) s + c1, rows[1]: the slope (3 c3 s + 2 c2) s + c1
-            r = rows[0] * s + c0 - h
-            step = r / rows[1]
-            s = np.where(active, np.minimum(np.maximum(s - step, 0.0), 1.0), s)
-            active &= ~(np.abs(step) <= 1e-9)  # quadratic convergence: s is now exact to rounding (NaN: not)
-            if not active.any():
-                break
-        else:
-            s = self._bracketed(c0, c1, c2, c3, h, s, active)
-        if any_band:
-            s = np.where(band, 0.0, s)
-            j = np.where(band, nl, j)  # the band's u = 1 (vapour edge); values come from `_band`
-        return xb, j, s, vapour, band, h_l, h_v, any_band
-
-    def _bracketed(self, c0, c1, c2, c3, h, s, active):
-        """Newton with bisection safeguard on [0, 1] for the `active` points (the fallback of `_solve`;
-        as there, each point stops at its own convergence)."""
-        lo, hi = np.zeros_like(s), np.ones_like(s)
-        active = active.copy()
-        for _ in range(100):
-            r = ((c3 * s + c2) * s + c1) * s + c0 - h
-            lo, hi = np.where(r < 0, s, lo), np.where(r > 0, s, hi)
-            s_new = s - r / ((3 * c3 * s + 2 * c2) * s + c1)
-            s_new = np.where(~np.isfinite(s_new) | (s_new < lo) | (s_new > hi), 0.5 * (lo + hi), s_new)
-            s_new = np.where(active, s_new, s)
-            # converged to rounding: h ~ 1e5..1e7 J/kg carries ~1e-16 relative noise
-            active &= ~((np.abs(s_new - s) <= 1e-15) | (np.abs(r) <= 1e-14 * np.abs(h)))
-            s = s_new
-            if not active.any():
-                return s
-        raise DomainError(f"{self.name}: T(p, h) iteration did not converge")  # pragma: no cover
 
     # ---- the liquid-model interface ----------------------------------------------------------
     def h_from_T(self, p, T):
         """h(p, T) from the same table as `properties` (its exact inverse)."""
         shape, (p, T) = self._flat(p, T)
-        xb = self._grid.x_basis(self._x(p))
-        j, s = self._u_cell(T, self._T_seam(xb))
-        c0, c1, c2, c3 = self._grid.h_cubic(xb, j).T
-        sc = np.minimum(np.maximum(s, 0.0), 1.0)  # beyond the grid's first/last cell: the linear extension
-        h = ((c3 * sc + c2) * sc + c1) * sc + c0 + ((3 * c3 * sc + 2 * c2) * sc + c1) * (s - sc)
-        return h.reshape(shape)
+        h = np.empty(len(p))
+        table_kernels.h_of_T(self._table, p, T, h)
+        return h if len(shape) == 1 else h.reshape(shape)
 
     def properties(self, p: np.ndarray, h: np.ndarray) -> dict[str, np.ndarray]:
-        """T, rho, drho_dp (at constant h), drho_dh (at constant p), cp, mu, k at (p, h)."""
-        shape, (p, h) = self._flat(p, h)
-        x = self._x(p)
-        xb, j, s, vapour, band, h_l, h_v, any_band = self._solve(x, h)
-        f, fx, fu = self._grid.evaluate(xb, j, s)
-        # through u(x, h): du/dx|h = -h_x/h_u, du/dh|x = 1/h_u
-        q, q_x, q_h = f[1:], fx[1:] - fu[1:] * (fx[0] / fu[0]), fu[1:] / fu[0]
-        T_s = self._T_seam(xb)
-        T = self._T(j, s, T_s)
-        if any_band:
-            q, q_x, q_h, T = self._band(xb, h, band, h_l, h_v, q, q_x, q_h, T, T_s)
-        rho = np.exp(q[0])
-        out = {"T": T, "rho": rho, "drho_dp": rho * q_x[0] / p, "drho_dh": rho * q_h[0],  # dx/dp = 1/p
-               "cp": np.exp(q[1]), "mu": np.exp(q[2]), "k": np.exp(q[3])}
-        if shape == T.shape:  # 1-d input (the common case): the arrays have its shape already
-            return out
-        return {key: value.reshape(shape) for key, value in out.items()}
+        """T, rho, drho_dp (at constant h), drho_dh (at constant p), cp, mu, k at (p, h).
 
-    def _band(self, xb, h, band, h_l, h_v, q, q_x, q_h, T, T_s):
-        """Linear blend in h across the two-phase band (p < p_c, h_l < h < h_v); flagged by `boiling`."""
-        n = len(h)
-        fl, flx, _ = self._grid.evaluate(xb, np.full(n, self._nl - 1), np.ones(n))
-        fv, fvx, _ = self._grid.evaluate(xb, np.full(n, self._nl), np.zeros(n))
-        width = np.where(band, h_v - h_l, 1.0)
-        w = (h - h_l) / width
-        w_x = -(flx[0] + w * (fvx[0] - flx[0])) / width
-        qb = fl[1:] + w * (fv[1:] - fl[1:])
-        qb_x = flx[1:] + w * (fvx[1:] - flx[1:]) + (fv[1:] - fl[1:]) * w_x
-        qb_h = (fv[1:] - fl[1:]) / width
-        return (np.where(band, qb, q), np.where(band, qb_x, q_x), np.where(band, qb_h, q_h),
-                np.where(band, T_s, T))
+        drho/dp|h = rho (q_x - q_u h_x / h_u) / p, drho/dh|p = rho q_u / h_u (q = ln rho) are the
+        derivatives of the same interpolant (chain rule through the implicit T(p, h)); in the
+        two-phase band the quantities are blended linearly in h (table_kernels.properties)."""
+        shape, (p, h) = self._flat(p, h)
+        n = len(p)
+        out, cells = np.empty((table_kernels.N_PROPERTIES, n)), np.empty((table_kernels.N_CELLS, n), np.int64)
+        self._check(table_kernels.properties(self._table, p, h, out, cells))
+        self._last_solve = ((out[table_kernels.OUT_X].tobytes(), h.tobytes()), out, cells)
+        values = {key: out[row] for key, row in _PROPERTY_ROWS}  # rows (views): no copies
+        if len(shape) == 1:  # 1-d input (the common case): the arrays have its shape already
+            return values
+        return {key: value.reshape(shape) for key, value in values.items()}
 
     # ---- the boiling guard ---------------------------------------------------------------------
     limited = True  # nodes of this fluid have their accepted states checked (see _LiquidNode)
 
     def saturation_temperature(self, p):
         """T_sat(p) [K] below the critical pressure, NaN at and above it."""
-        p = np.asarray(p, dtype=float)
-        shape, (p,) = self._flat(p)
-        T_s = self._T_seam(self._grid.x_basis(self._x(p)))
-        return np.where(p < self.p_critical, T_s, np.nan).reshape(shape)
+        shape, (p,) = self._flat(np.asarray(p, dtype=float))
+        T_s = np.empty(len(p))
+        table_kernels.seam_temperature(self._table, p, T_s)
+        return T_s.reshape(shape)
 
     def saturation_pressure(self, T):
         """Vapour pressure p_sat(T) [Pa] (tabulated); NaN above the critical temperature, where
         there is none (so a check `p < p_sat(T)` is False for supercritical fluid)."""
-        T = np.asarray(T, dtype=float)
-        lo, hi = self._T_vp_range
-        if T.ndim == 1 and T.size and lo <= T.min() and T.max() <= hi:  # the usual case: all within the table
-            return np.exp(self._ln_p_vp.value_inside(T))  # (the general formulas give these numbers there)
-        p = np.exp(self._ln_p_vp.value(np.minimum(T, self.T_critical)))
-        return np.where(T <= self.T_critical, p, np.nan)
+        shape, (T,) = self._flat(np.asarray(T, dtype=float))
+        p = np.empty(len(T))
+        table_kernels.vapour_pressure(self._ln_p_vp.packed, self.T_critical, T, p)
+        return p if len(shape) == 1 else p.reshape(shape)
 
     def boiling(self, p, h):
         """True where p < p_c and h lies between saturated liquid and saturated vapour at p: the fluid
@@ -684,8 +499,9 @@ class TabulatedFluid:
         if last is not None:
             h_l, h_v = last[5], last[6]  # the same numbers as below, from `_solve` at this state
         else:
-            xb = self._grid.x_basis(x)
-            h_l, h_v = self._h_saturated_liquid(xb), self._grid.h_edges(xb)[:, self._nl]
+            seam = np.empty((2, len(x)))
+            table_kernels.seam_enthalpies(self._table, x, seam)
+            h_l, h_v = seam
         return ((p < self.p_critical) & (h >= h_l) & (h <= h_v)).reshape(shape)
 
     def out_of_range(self, p, h):
