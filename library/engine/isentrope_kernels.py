@@ -196,8 +196,10 @@ def states(T, Tt, far, ln_pt, s_ref, R, d, out):
 
 
 def flat(x, n: int) -> np.ndarray:
-    """x as a contiguous float64 vector of n entries (a scalar or an array of the isentrope's shape)."""
+    """x as a writeable contiguous float64 vector of n entries (a scalar or an array of the isentrope's
+    shape). Writeable always: numba types a read-only array (the memoised sonic states) apart from a
+    writeable one, and each combination would be a signature of its own, compiled on first sight."""
     x = np.asarray(x, dtype=float)
-    if x.size == n and x.ndim == 1 and x.flags.c_contiguous:
+    if x.size == n and x.ndim == 1 and x.flags.c_contiguous and x.flags.writeable:
         return x
-    return np.ascontiguousarray(np.broadcast_to(x, (n,)) if x.size == 1 else x.reshape(n))
+    return np.array(np.broadcast_to(x, (n,)) if x.size == 1 else x.reshape(n), dtype=float, order="C")

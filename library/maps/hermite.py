@@ -106,8 +106,8 @@ class HermiteGrid:
     """
 
     def __init__(self, x, y, tables):
-        self.x = np.ascontiguousarray(x, dtype=float)
-        self.y = np.ascontiguousarray(y, dtype=float)
+        self.x = np.array(x, dtype=float, order="C")  # a copy: writeable, as the kernel's one signature takes it
+        self.y = np.array(y, dtype=float, order="C")
         tables = np.asarray(tables, dtype=float)
         if tables.ndim == 2:
             tables = tables[None]
@@ -145,9 +145,11 @@ class HermiteGrid:
         return np.einsum("am,...mn,bn->...ab", _L, corner, _L)
 
     def __call__(self, x, y) -> GridValues:
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        shape = x.shape
-        surface, dx, dy = self._evaluate(x.ravel(), y.ravel())
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        shape = np.broadcast_shapes(x.shape, y.shape)
+        # copies of the broadcast points: contiguous and writeable (the kernel's one signature)
+        surface, dx, dy = self._evaluate(np.array(np.broadcast_to(x, shape)).ravel(),
+                                         np.array(np.broadcast_to(y, shape)).ravel())
         k = self.coef.shape[0]
         return GridValues(surface[0].reshape((k,) + shape), surface[1].reshape((k,) + shape),
                           surface[2].reshape((k,) + shape), dx.reshape(shape), dy.reshape(shape))
@@ -161,8 +163,16 @@ class HermiteGrid:
     def _evaluate(self, x, y):
         """((f, df/dx, df/dy) of the continued surface (3, k, n), dx, dy) at 1-d float arrays x and y of
         one length (_surface_kernel)."""
-        return _surface_kernel(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
-                               self.x, self.y, self.coef)
+        return _surface_kernel(_writeable(x), _writeable(y), self.x, self.y, self.coef)
+
+
+def _writeable(x) -> np.ndarray:
+    """x as a writeable contiguous float64 vector: numba types a read-only array apart from a writeable
+    one, so a memoised (read-only) input would otherwise compile a signature of its own."""
+    x = np.asarray(x, dtype=float)
+    if x.flags.c_contiguous and x.flags.writeable:
+        return x
+    return np.array(x, dtype=float, order="C")
 
 
 @njit(**JIT)
