@@ -68,6 +68,7 @@ class Group:
     # evaluation helpers (hitecc.assembly.view), filled on first use: per port, whether every
     # instance is on a different node, and the unknown indices of its across variables
     port_unique: dict = field(default_factory=dict)
+    port_single: dict = field(default_factory=dict)  # per port of a one-instance group: its node
     value_kind: dict = field(default_factory=dict)  # View[name]: 0 unknown, 1 input, 2 parameter
     port_gather: dict = field(default_factory=dict)
 

@@ -217,11 +217,20 @@ class View:
         unique = g.port_unique.get(port)
         if unique is None:
             unique = g.port_unique[port] = len(np.unique(nodes)) == len(nodes)
+            if len(nodes) == 1:
+                g.port_single[port] = int(nodes[0])
         if self.ctx.outflow is not None and g.port_domain[port] in outflow_domains(self.ctx.layout):
             self._add_outflow(g.port_domain[port], nodes, through)
         log = self.ctx.flow_log
         if log is not None:
             log = log.setdefault(g.gid, [])
+        node = g.port_single.get(port)
+        if node is not None:  # one instance: a scalar add (a one-element fancy index costs 3 us, this
+            for name, values in through.items():  # 0.5 us; the same sum)
+                inflow[name][node] += values.item() if hasattr(values, "item") else values
+                if log is not None:
+                    log.append((g.port_domain[port], name, nodes, values))
+            return
         if unique:  # each node once: a scatter-add, the same sums as the bincount below
             for name, values in through.items():
                 inflow[name][nodes] += values
