@@ -26,7 +26,9 @@ def local_far(v, m, w) -> np.ndarray:
     w / (m (1 - x_a) (1 - far_a/far_st)), the vitiated-air fuel-air ratio that decides flammability."""
     pa = v.port("a")
     far_st = stoichiometric_far(v)
-    fresh = np.maximum(m * (1.0 - pa.x) * (1.0 - np.clip(pa.far, 0.0, None) / far_st), 1e-9 * v["m_nominal"])
+    far = pa.far
+    x = far / (1.0 + far)  # the node's fuel fraction, as gaspath_properties has it: no property read
+    fresh = np.maximum(m * (1.0 - x) * (1.0 - np.clip(far, 0.0, None) / far_st), 1e-9 * v["m_nominal"])
     return w / fresh
 
 
@@ -90,9 +92,9 @@ class AfterburnerStage(Component):
                "blowout_margin": Output("1", 0.1)}
     sizing = {"peak_fuel_flow": ("max", "w_fuel"), "peak_heat_release": ("max", "heat_release")}
 
-    # light-off and blow-out read the inlet gas only (not the fuel manifold): an evaluation for the
-    # events alone skips the combustor and the fuel's properties
-    event_ports = ("a",)
+    # light-off and blow-out read the inlet's unknowns only (Pt, Tt, far; no node property): an
+    # evaluation for the events alone skips the combustor and every property call
+    event_ports = ()
 
     def evaluate(self, v) -> None:
         pa = v.port("a")
