@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hitecc.model.smooth import upwind
+from hitecc.model.smooth import upwind, upwind_weights
 
 # zero-flow smoothing width as a fraction of the element's nominal flow
 FLOW_EPS = 1e-6
@@ -31,13 +31,14 @@ def pressure_loss(v, m: np.ndarray, m_eps, dPqP, a: str = "a", b: str = "b") -> 
 
 def carry(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> tuple[np.ndarray, np.ndarray]:
     """(H_dot, m_fuel) carried from port a to port b by the flow m."""
-    return upwind(m, v.port(a).h, v.port(b).h, m_eps), carried_fuel(v, m, m_eps, a, b)
+    weights = upwind_weights(m, m_eps)
+    return upwind(m, v.port(a).h, v.port(b).h, m_eps, weights), carried_fuel(v, m, m_eps, a, b, weights)
 
 
-def carried_fuel(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> np.ndarray:
+def carried_fuel(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b", weights=None) -> np.ndarray:
     """m_fuel carried from port a to port b by the flow m (an element that changes the enthalpy on the
-    way carries only this part of `carry`)."""
-    return upwind(m, v.port(a).x, v.port(b).x, m_eps)
+    way carries only this part of `carry`); weights: upwind_weights(m, m_eps) if the caller has them."""
+    return upwind(m, v.port(a).x, v.port(b).x, m_eps, weights)
 
 
 def pass_through(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> None:
@@ -47,11 +48,14 @@ def pass_through(v, m: np.ndarray, m_eps, a: str = "a", b: str = "b") -> None:
     v.flow(b, m_dot=-m, H_dot=-H, m_fuel=-mf)
 
 
-def work_transfer(v, m: np.ndarray, dh: np.ndarray, m_eps, a: str = "a", b: str = "b") -> tuple[np.ndarray, np.ndarray]:
+def work_transfer(v, m: np.ndarray, dh: np.ndarray, m_eps, a: str = "a", b: str = "b",
+                  weights=None) -> tuple[np.ndarray, np.ndarray]:
     """(H_dot at a, H_dot at b) of a flow m that gains dh per kilogram between a and b.
 
     Each side is the smoothed upwind of its own pair, H_a = upwind(m, h_a, h_b - dh) and
     H_b = upwind(m, h_a + dh, h_b), so H_b - H_a = m dh exactly, and both node enthalpies keep a
-    conductance at zero flow (no singular energy balance when the flow stops)."""
+    conductance at zero flow (no singular energy balance when the flow stops). weights:
+    upwind_weights(m, m_eps) if the caller has them."""
     ha, hb = v.port(a).h, v.port(b).h
-    return upwind(m, ha, hb - dh, m_eps), upwind(m, ha + dh, hb, m_eps)
+    weights = upwind_weights(m, m_eps) if weights is None else weights
+    return upwind(m, ha, hb - dh, m_eps, weights), upwind(m, ha + dh, hb, m_eps, weights)

@@ -32,6 +32,7 @@ from hitecc.library.maps.subidle_turbine import TurbineSubIdleExtension
 from hitecc.model.component import Component
 from hitecc.model.declarations import Equation, Output, Param, Port, Unknown
 from hitecc.model.registry import register
+from hitecc.model.smooth import upwind_weights
 
 SPEED_EPS = 1e-3  # fraction of the design speed below which torque fades to zero
 
@@ -110,8 +111,9 @@ def isentropic_h(v, port: str, T1, p1, pr, far) -> np.ndarray:
 def flow_through(v, m: np.ndarray, dh: np.ndarray) -> None:
     """Port flows of a turbomachine: m_dot through, enthalpy gaining dh per kg, composition carried."""
     m_eps = FLOW_EPS * v["design_flow"]
-    H_a, H_b = work_transfer(v, m, dh, m_eps)
-    m_fuel = carried_fuel(v, m, m_eps)
+    weights = upwind_weights(m, m_eps)
+    H_a, H_b = work_transfer(v, m, dh, m_eps, weights=weights)
+    m_fuel = carried_fuel(v, m, m_eps, weights=weights)
     v.flow("a", m_dot=m, H_dot=H_a, m_fuel=m_fuel)
     v.flow("b", m_dot=-m, H_dot=-H_b, m_fuel=-m_fuel)
 
