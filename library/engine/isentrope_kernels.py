@@ -200,6 +200,10 @@ def flat(x, n: int) -> np.ndarray:
     shape). Writeable always: numba types a read-only array (the memoised sonic states) apart from a
     writeable one, and each combination would be a signature of its own, compiled on first sight."""
     x = np.asarray(x, dtype=float)
-    if x.size == n and x.ndim == 1 and x.flags.c_contiguous and x.flags.writeable:
-        return x
-    return np.array(np.broadcast_to(x, (n,)) if x.size == 1 else x.reshape(n), dtype=float, order="C")
+    if x.size == n:
+        if x.ndim == 1 and x.flags.c_contiguous and x.flags.writeable:
+            return x
+        return np.array(x, dtype=float).reshape(n)  # a copy: contiguous and writeable
+    if x.size != 1:
+        raise ValueError(f"{x.size} values for {n} points")
+    return np.full(n, x.reshape(-1)[0])  # one value (a scalar far) for the n points
