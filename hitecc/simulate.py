@@ -288,6 +288,7 @@ class Simulation:
             for out in outputs:
                 store(out.t, out.ctx, out.group_modes)
                 if out.violation is not None:
+                    batch.discard()  # outputs buffered after this one are past the run's end
                     raise self.system.state_error(out.t, *out.violation)
 
         try:

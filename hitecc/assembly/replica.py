@@ -115,6 +115,29 @@ def _positions(replica_names: list[str], base_names: list[str], copies: int) -> 
     return copy_of, base_of
 
 
+@dataclasses.dataclass(frozen=True)
+class GroupInstances:
+    """A replica group's instances: the network group they copy, and per replica instance its copy and
+    its instance in that group."""
+
+    base: object  # the network's Group
+    copy: np.ndarray
+    base_instance: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True)
+class DiscreteState:
+    """What the equations depend on besides (t, y, yd), as Replica.snapshot copies it from the network."""
+
+    mode_state: np.ndarray
+    group_modes: dict[int, np.ndarray]  # network gid -> instance modes (switched groups)
+    hold: bool
+    held: np.ndarray | None
+    design_active: bool
+    conditions_held: bool
+    design_held: list[float]
+
+
 class Replica:
     """The network's System replicated `copies` times, and the maps between the two."""
 
@@ -136,41 +159,43 @@ class Replica:
         self._unknown_flat = copy_u * n + base_u  # replica unknown k holds Y.flat[_unknown_flat[k]]
         self._row_flat = copy_r * m + base_r
         self._n, self._m = n, m
-        # instance maps of the switched groups (their modes are the only per-instance discrete state)
-        self._modes = []
+        # every replica group's instances as (copy, base instance) of one network group
         by_path = {s.path: (g.gid, i) for g in base.groups for i, s in enumerate(g.specs)}
+        self.instances: dict[int, GroupInstances] = {}
         for g in self.layout.groups:
-            if len(g.cls.modes) > 1:
-                pairs = [by_path[_base_and_copy(s.path)[0]] for s in g.specs]
-                gids = {gid for gid, _ in pairs}
-                if len(gids) != 1:
-                    raise ValueError("a replica group mixes network groups")
-                self._modes.append((g, base.groups[gids.pop()], np.array([i for _, i in pairs], int)))
+            owners = [_base_and_copy(s.path) for s in g.specs]
+            pairs = [by_path[path] for path, _ in owners]
+            gids = {gid for gid, _ in pairs}
+            if len(gids) != 1:
+                raise ValueError("a replica group mixes network groups")
+            self.instances[g.gid] = GroupInstances(base.groups[gids.pop()], np.array([c for _, c in owners], int),
+                                                   np.array([i for _, i in pairs], int))
+        # the switched groups' instance modes are the only per-instance discrete state
+        self._modes = [(g, self.instances[g.gid]) for g in self.layout.groups if len(g.cls.modes) > 1]
         designs = {d.path: d for d in base.design_unknowns}
         self._designs = [(d, designs[_base_and_copy(d.path)[0]]) for d in self.layout.design_unknowns]
 
-    def snapshot(self) -> tuple:
+    def snapshot(self) -> DiscreteState:
         """The discrete state of the network's system now (copies), for a later `sync`."""
         base = self.base
-        return (base.layout.mode_state.copy(), [base_group.mode.copy() for _, base_group, _ in self._modes],
-                base.hold, base.held.copy() if base.hold else None, base.layout.design_active,
-                base.layout.design_conditions_held, [base_d.held for _, base_d in self._designs])
+        return DiscreteState(base.layout.mode_state.copy(),
+                             {at.base.gid: at.base.mode.copy() for _, at in self._modes},
+                             base.hold, base.held.copy() if base.hold else None, base.layout.design_active,
+                             base.layout.design_conditions_held, [base_d.held for _, base_d in self._designs])
 
-    def sync(self, snapshot: tuple | None = None) -> None:
-        """Copy the discrete state of the network's system (now, or when `snapshot` was taken) into the
-        replica's."""
-        mode_state, group_modes, hold, held, design_active, conditions_held, design_held = (
-            snapshot if snapshot is not None else self.snapshot())
-        self.layout.mode_state[:] = mode_state
-        for (g, _, instances), modes in zip(self._modes, group_modes, strict=True):
-            g.mode[:] = modes[instances]
+    def sync(self, state: DiscreteState | None = None) -> None:
+        """Copy the discrete state of the network's system (now, or a `snapshot` of it) into the replica's."""
+        state = self.snapshot() if state is None else state
+        self.layout.mode_state[:] = state.mode_state
+        for g, at in self._modes:
+            g.mode[:] = state.group_modes[at.base.gid][at.base_instance]
         rep = self.system
-        rep.hold = hold
-        if hold:
-            rep.held[:] = held.reshape(-1)[self._unknown_flat % self._n]
-        self.layout.design_active = design_active
-        self.layout.design_conditions_held = conditions_held
-        for (d, _), value in zip(self._designs, design_held, strict=True):
+        rep.hold = state.hold
+        if state.hold:
+            rep.held[:] = state.held.reshape(-1)[self._unknown_flat % self._n]
+        self.layout.design_active = state.design_active
+        self.layout.design_conditions_held = state.conditions_held
+        for (d, _), value in zip(self._designs, state.design_held, strict=True):
             d.held = value
 
     def stack(self, Y: np.ndarray) -> np.ndarray:

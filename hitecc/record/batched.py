@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hitecc.assembly.replica import MAX_REPLICA_UNKNOWNS, Replica, _base_and_copy
+from hitecc.assembly.replica import MAX_REPLICA_UNKNOWNS, Replica
 from hitecc.assembly.view import View
 from hitecc.errors import DomainError
 
@@ -72,49 +72,34 @@ class BatchedOutputs:
         where the replica cannot be built or mapped."""
         self.system = system
         self.replica = Replica(system, CAPACITY, own_schedules=True)
-        rep_layout = self.replica.layout
-        by_path = {s.path: (g.gid, i) for g in rep_layout.groups for i, s in enumerate(g.specs)}
-        base_groups = system.layout.groups
-        # base group gid -> (replica gid, replica instance of (copy, base instance): CAPACITY x n)
+        # network gid -> (replica gid, the replica instance of each (copy, instance): CAPACITY x n)
         self._instances: dict[int, tuple[int, np.ndarray]] = {}
-        for g in base_groups:
-            where = [[by_path[self._copy_path(s.path, c)] for s in g.specs] for c in range(CAPACITY)]
-            gids = {gid for row in where for gid, _ in row}
-            if len(gids) != 1:
-                raise ValueError(f"the replica splits {g.cls.type_name} over groups")
-            self._instances[g.gid] = (gids.pop(), np.array([[i for _, i in row] for row in where], int))
+        for rep_gid, at in self.replica.instances.items():
+            where = np.full((CAPACITY, at.base.n), -1)
+            where[at.copy, at.base_instance] = np.arange(len(at.copy))
+            self._instances[at.base.gid] = (rep_gid, where)
         self._slices = sorted({(gid, name) for gid, name, _, _ in output_slices})
-        self._switched = [g for g in base_groups if len(g.cls.modes) > 1]
-        # the replica's state-checked groups, by base group, and their instances' (copy, base instance)
-        rep_of = {g.gid: self._instances[g.gid][0] for g in system.state_checked}
-        self._checked = []
-        for g in system.state_checked:
-            rep_group = rep_layout.groups[rep_of[g.gid]]
-            owner = [_base_and_copy(s.path) for s in rep_group.specs]
-            base_index = {s.path: i for i, s in enumerate(g.specs)}
-            self._checked.append((g, rep_group, np.array([c for _, c in owner]),
-                                  np.array([base_index.get(p, -1) for p, _ in owner])))
+        # the state-checked groups: (network group, replica group, its instances)
+        self._checked = [(g, self.replica.layout.groups[self._instances[g.gid][0]],
+                          self.replica.instances[self._instances[g.gid][0]]) for g in system.state_checked]
         self._buffer: list[tuple[float, np.ndarray, np.ndarray]] = []
-        self._key = None
-        self._snapshot = None
-        self._modes = None
-
-    @staticmethod
-    def _copy_path(path: str, c: int) -> str:
-        section, _, name = path.partition(".")
-        return f"{section}.{name}~{c}"
+        self._key = None  # the network's discrete state (System._discrete_state) of the buffered outputs
+        self._state = None  # ... and its copy for the replica (Replica.snapshot)
 
     def add(self, t: float, y: np.ndarray, yd: np.ndarray) -> list[Output]:
         """Buffer the output (t, y, yd); returns the outputs a flush has evaluated (in time order)."""
         key = self.system._discrete_state()
         done = self.flush() if self._buffer and key != self._key else []
         if not self._buffer:
-            self._key, self._snapshot = key, self.replica.snapshot()
-            self._modes = {g.gid: g.mode.copy() for g in self._switched}
+            self._key, self._state = key, self.replica.snapshot()
         self._buffer.append((t, y, yd))
         if len(self._buffer) == CAPACITY:
             done += self.flush()
         return done
+
+    def discard(self) -> None:
+        """Drop the buffered outputs (the run stops at an earlier output's invalid state)."""
+        self._buffer = []
 
     def flush(self) -> list[Output]:
         """Evaluate the buffered outputs; returns them in time order."""
@@ -134,7 +119,7 @@ class BatchedOutputs:
         schedules = np.concatenate([base_layout.evaluate_schedules(t) for t, _, _ in padded])
         Y = np.array([y for _, y, _ in padded])
         YD = np.array([yd for _, _, yd in padded])
-        self.replica.sync(self._snapshot)
+        self.replica.sync(self._state)
         rctx = self.replica.system.evaluate(np.nan, self.replica.stack(Y), self.replica.stack(YD),
                                             schedule_values=schedules)
         gathered = {}
@@ -150,16 +135,16 @@ class BatchedOutputs:
             outputs: dict[int, dict[str, np.ndarray]] = {}
             for (gid, name), values in gathered.items():
                 outputs.setdefault(gid, {})[name] = values[c]
-            ctx = CopyContext(y, outputs, schedules[c * n_s:(c + 1) * n_s], self._snapshot[0])
-            out.append(Output(t, y, yd, ctx, self._modes, violations.get(c)))
+            ctx = CopyContext(y, outputs, schedules[c * n_s:(c + 1) * n_s], self._state.mode_state)
+            out.append(Output(t, y, yd, ctx, self._state.group_modes, violations.get(c)))
         return out
 
     def _violations(self, rctx) -> dict[int, tuple]:
         """copy -> (base group, base instance, what) of its first invalid state (System.check_states' order)."""
         found: dict[int, tuple] = {}
-        for g, rep_group, copy_of, base_instance in self._checked:
+        for g, rep_group, at in self._checked:
             for index, what in rep_group.component.state_violations(View(rctx, rep_group)):
-                c = int(copy_of[index])
+                c = int(at.copy[index])
                 if c not in found:
-                    found[c] = (g, int(base_instance[index]), what)
+                    found[c] = (g, int(at.base_instance[index]), what)
         return found

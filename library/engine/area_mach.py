@@ -40,6 +40,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hitecc.errors import InputError
+from hitecc.library.compiled import kernel_vector
 from hitecc.library.gas.thermo.memo import Memo, key_of
 
 from . import isentrope_kernels as kernels
@@ -101,7 +102,7 @@ def _pt_free(gas, Tt, far):
     found = _sonic_memo.get(key)
     if found is None:
         n = Tt.size
-        Tt_flat, far_flat = kernels.flat(Tt, n), kernels.flat(far, n)
+        Tt_flat, far_flat = kernel_vector(Tt, n), kernel_vector(far, n)
         out = np.empty((8, n))
         T_sonic = np.zeros(n)
         kernels.sonic_states(Tt_flat, far_flat, T_sonic, gas.kernel_data, out)
@@ -160,14 +161,14 @@ class Isentrope:
         shape = self.Tt.shape if T.shape == self.Tt.shape else np.broadcast_shapes(T.shape, self.Tt.shape)
         n = self.Tt.size if shape == self.Tt.shape else int(np.prod(shape))
         out = np.empty((5, n))
-        kernels.states(kernels.flat(T, n), *self._flat(n), self.gas.kernel_data, out)
+        kernels.states(kernel_vector(T, n), *self._flat(n), self.gas.kernel_data, out)
         p, V, mach, ln_flux, dln_flux = (row.reshape(shape) for row in out)
         return IsentropicState(np.broadcast_to(T, shape) if T.shape != shape else T, p, V, mach, ln_flux, dln_flux)
 
     def _flat(self, n: int):
         """(Tt, far, ln pt, s_ref, R) as contiguous vectors of n entries, for isentrope_kernels.states."""
-        return (kernels.flat(self.Tt, n), kernels.flat(self.far, n), kernels.flat(self.ln_pt, n),
-                kernels.flat(self.s_ref, n), kernels.flat(self.R, n))
+        return (kernel_vector(self.Tt, n), kernel_vector(self.far, n), kernel_vector(self.ln_pt, n),
+                kernel_vector(self.s_ref, n), kernel_vector(self.R, n))
 
     def at_pressure(self, p) -> IsentropicState:
         """The state at static pressure p (<= pt): s(T, P_REF) = s(Tt, P_REF) + R ln(p/pt); guess the
@@ -207,10 +208,10 @@ class Isentrope:
         n = self.Tt.size
         out = np.empty((5, n))
         subsonic = branch == SUBSONIC
-        args = (kernels.flat(area_ratio, n), kernels.flat(self.Tt, n), kernels.flat(self.far, n),
-                kernels.flat(self.ht, n), kernels.flat(self.s_ref, n), kernels.flat(self.R, n))
-        kernels.area_ratio_T(*args, kernels.flat(self.T_sonic, n), kernels.flat(self._w_sonic, n),
-                             kernels.flat(self.gamma_sonic, n), subsonic, self.gas.kernel_data, out)
+        args = (kernel_vector(area_ratio, n), kernel_vector(self.Tt, n), kernel_vector(self.far, n),
+                kernel_vector(self.ht, n), kernel_vector(self.s_ref, n), kernel_vector(self.R, n))
+        kernels.area_ratio_T(*args, kernel_vector(self.T_sonic, n), kernel_vector(self._w_sonic, n),
+                             kernel_vector(self.gamma_sonic, n), subsonic, self.gas.kernel_data, out)
         T = out[0]
         failed = out[1] != 1.0
         if failed.any():
@@ -222,7 +223,7 @@ class Isentrope:
         """T at the `points` (a mask) by roots.bracketed_newton on isentrope_kernels.residuals, from the
         guesses and brackets `start` (3, k) in ln T."""
         area_ratio, Tt, far, ht, s_ref, R = (np.ascontiguousarray(a[points]) for a in args)
-        w_sonic = np.ascontiguousarray(kernels.flat(self._w_sonic, self.Tt.size)[points])
+        w_sonic = np.ascontiguousarray(kernel_vector(self._w_sonic, self.Tt.size)[points])
         data = self.gas.kernel_data
         r = np.empty((2, area_ratio.size))
 

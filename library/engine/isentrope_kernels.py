@@ -19,14 +19,12 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
+from hitecc.library.compiled import JIT
 from hitecc.library.gas.thermo.kernels import D_P0, gas_R, h_drop, mixing_entropy, rows, static_T, weights
 
 from .roots import TOL as ROOT_TOL
-
-JIT = {"cache": True, "error_model": "numpy"}  # numpy's inf/nan on a division by zero; no fastmath
 
 P_REF = 1.0e5  # Pa: the pressure of the pt-free entropy s(T, P_REF) (area_mach.P_REF)
 T_MIN_OVER_SONIC = 0.02  # lower end of the supersonic bracket, T / T*
@@ -49,6 +47,21 @@ def _positive_part(x):
 
 
 @njit(**JIT)
+def _entropy(T, s0, a1, lnp_term, s_mix):
+    """s(T, P_REF) from the kernel rows s0 - a1 ln T and a1, as the gas model's hcsg computes it."""
+    return s0 + a1 * math.log(T) - lnp_term + s_mix
+
+
+@njit(**JIT)
+def _pt_free_state(s_ref, R, T, s, drop):
+    """(ln p - ln pt, ln(rho V) - ln pt, V^2) of the static state T with s = s(T, P_REF) and drop =
+    h(Tt) - h(T): ln p - ln pt = (s - s_ref)/R, V^2 = 2 drop, rho V = p V/(R T)."""
+    V2 = _positive_part(2.0 * drop)
+    dlnp = (s - s_ref) / R
+    return dlnp, dlnp - math.log(R * T) + 0.5 * math.log(V2), V2
+
+
+@njit(**JIT)
 def _residual(x, sign, u_target, s_ref, R, ht, Tt, w_sonic, w0, w1, w2, lnp_term, s_mix, plain_drop, d):
     """(u(x) - u_target, du/dx) at x = ln T (area_mach's residual): with s = s(T, P_REF) and V^2 =
     2 (h(Tt) - h(T)), ln(rho V) - ln pt = (s - s_ref)/R - ln(R T) + ln V, u = sign sqrt(w* - w) and
@@ -56,10 +69,8 @@ def _residual(x, sign, u_target, s_ref, R, ht, Tt, w_sonic, w0, w1, w2, lnp_term
     supersonic branch, far from Tt), else h_drop's cancellation-free form."""
     T = math.exp(x)
     h, cp, _, _, s0, a1 = rows(T, w0, w1, w2, d)
-    s = s0 + a1 * math.log(T) - lnp_term + s_mix
     drop = ht - h if plain_drop else h_drop(T, Tt, w0, w1, w2, d)
-    V2 = _positive_part(2.0 * drop)
-    w = (s - s_ref) / R - math.log(R * T) + 0.5 * math.log(V2)
+    _, w, V2 = _pt_free_state(s_ref, R, T, _entropy(T, s0, a1, lnp_term, s_mix), drop)
     u = sign * math.sqrt(_positive_part(w_sonic - w))
     slope = -(cp / R - 1.0 - cp * T / V2) / (2.0 * u)
     return u - u_target, slope
@@ -149,17 +160,15 @@ def sonic_states(Tt, far, T_sonic, d, out):
         w0, w1, w2, lnp_term, s_mix = _entropy_terms(far[i], d)
         R = gas_R(w0, w1, w2, d)
         ht, cp_t, _, _, s0, a1 = rows(Tt[i], w0, w1, w2, d)
-        s_ref = s0 + a1 * math.log(Tt[i]) - lnp_term + s_mix
+        s_ref = _entropy(Tt[i], s0, a1, lnp_term, s_mix)
         T, ok = T_sonic[i], 1.0
         if not T > 0.0:
             T, ok, _ = static_T(Tt[i], 1.0, w0, w1, w2, R, ht, cp_t, d)
         h, cp, _, _, s0, a1 = rows(T, w0, w1, w2, d)
-        s = s0 + a1 * math.log(T) - lnp_term + s_mix
-        dlnp = (s - s_ref) / R
-        V2 = _positive_part(2.0 * (ht - h))
+        dlnp, w, _ = _pt_free_state(s_ref, R, T, _entropy(T, s0, a1, lnp_term, s_mix), ht - h)
         out[0, i], out[1, i], out[2, i], out[3, i] = ht, s_ref, R, T
         out[4, i] = dlnp
-        out[5, i] = dlnp - math.log(R * T) + 0.5 * math.log(V2)
+        out[5, i] = w
         out[6, i] = cp / (cp - R)
         out[7, i] = ok
 
@@ -182,11 +191,9 @@ def states(T, Tt, far, ln_pt, s_ref, R, d, out):
     for i in range(T.size):
         w0, w1, w2, lnp_term, s_mix = _entropy_terms(far[i], d)
         _, cp, _, _, s0, a1 = rows(T[i], w0, w1, w2, d)
-        s = s0 + a1 * math.log(T[i]) - lnp_term + s_mix
         gamma = cp / (cp - gas_R(w0, w1, w2, d))
-        V2 = _positive_part(2.0 * h_drop(T[i], Tt[i], w0, w1, w2, d))
-        dlnp = (s - s_ref[i]) / R[i]
-        w = dlnp - math.log(R[i] * T[i]) + 0.5 * math.log(V2)
+        dlnp, w, V2 = _pt_free_state(s_ref[i], R[i], T[i], _entropy(T[i], s0, a1, lnp_term, s_mix),
+                                     h_drop(T[i], Tt[i], w0, w1, w2, d))
         V = math.sqrt(V2)
         out[0, i] = math.exp(ln_pt[i] + dlnp)
         out[1, i] = V
@@ -194,16 +201,3 @@ def states(T, Tt, far, ln_pt, s_ref, R, d, out):
         out[3, i] = ln_pt[i] + w
         out[4, i] = cp / R[i] - 1.0 - cp * T[i] / V2
 
-
-def flat(x, n: int) -> np.ndarray:
-    """x as a writeable contiguous float64 vector of n entries (a scalar or an array of the isentrope's
-    shape). Writeable always: numba types a read-only array (the memoised sonic states) apart from a
-    writeable one, and each combination would be a signature of its own, compiled on first sight."""
-    x = np.asarray(x, dtype=float)
-    if x.size == n:
-        if x.ndim == 1 and x.flags.c_contiguous and x.flags.writeable:
-            return x
-        return np.array(x, dtype=float).reshape(n)  # a copy: contiguous and writeable
-    if x.size != 1:
-        raise ValueError(f"{x.size} values for {n} points")
-    return np.full(n, x.reshape(-1)[0])  # one value (a scalar far) for the n points

@@ -66,6 +66,7 @@ from pathlib import Path
 import numpy as np
 
 from hitecc.errors import DomainError
+from hitecc.library.compiled import kernel_vector
 from hitecc.library.liquid import table_kernels
 
 TABLE_FORMAT = 2  # bump when the node layout or the stored arrays change (invalidates caches)
@@ -187,7 +188,7 @@ class _Cubic1D:
     def __call__(self, x):
         """(y, dy/dx) at x (any shape)."""
         x = np.asarray(x, dtype=float)
-        flat = np.array(x, dtype=float).reshape(-1)  # a writeable contiguous copy: the kernel's one signature
+        flat = kernel_vector(x)
         y, dy = np.empty_like(flat), np.empty_like(flat)
         table_kernels.cubic(self.packed, flat, y, dy)
         return y.reshape(x.shape), dy.reshape(x.shape)

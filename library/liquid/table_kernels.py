@@ -40,7 +40,7 @@ import math
 import numpy as np
 from numba import njit
 
-JIT = {"cache": True, "error_model": "numpy"}
+from hitecc.library.compiled import JIT
 
 # status codes of `properties` / `solve` (real_fluids raises DomainError on the last two)
 OK, NOT_CONVERGED, NOT_MONOTONIC = 0, 1, 2

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-JIT = {"cache": True, "error_model": "numpy"}  # numpy's inf/nan on a division by zero; no fastmath
+from hitecc.library.compiled import JIT, kernel_vector
 
 # Cubic Hermite matrix: [p(0), p(1), p'(0), p'(1)] -> power-basis coefficients [1, t, t^2, t^3].
 _L = np.array([[1.0, 0.0, 0.0, 0.0],
@@ -163,16 +163,7 @@ class HermiteGrid:
     def _evaluate(self, x, y):
         """((f, df/dx, df/dy) of the continued surface (3, k, n), dx, dy) at 1-d float arrays x and y of
         one length (_surface_kernel)."""
-        return _surface_kernel(_writeable(x), _writeable(y), self.x, self.y, self.coef)
-
-
-def _writeable(x) -> np.ndarray:
-    """x as a writeable contiguous float64 vector: numba types a read-only array apart from a writeable
-    one, so a memoised (read-only) input would otherwise compile a signature of its own."""
-    x = np.asarray(x, dtype=float)
-    if x.flags.c_contiguous and x.flags.writeable:
-        return x
-    return np.array(x, dtype=float, order="C")
+        return _surface_kernel(kernel_vector(x), kernel_vector(y), self.x, self.y, self.coef)
 
 
 @njit(**JIT)

@@ -39,7 +39,7 @@ import math
 import numpy as np
 from numba import njit
 
-JIT = {"cache": True, "error_model": "numpy"}
+from hitecc.library.compiled import JIT
 
 # safeguards and tolerances of the inversions (newton.py uses the same)
 T_FLOOR = 10.0  # K
